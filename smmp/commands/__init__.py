@@ -1,0 +1,1 @@
+"""Sub-commands of the ``smmp`` CLI, one module each."""

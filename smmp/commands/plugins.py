@@ -1,0 +1,55 @@
+"""``smmp plugins``: list every registered component and method."""
+
+from __future__ import annotations
+
+import json
+
+from smmp.components import KINDS
+from smmp.registry import default_registry
+
+
+def register(sub) -> None:
+    p = sub.add_parser("plugins", help="list registered components (kind, name, plugin, parameters)",
+                       description="List every component and method provided by installed plugins.")
+    p.add_argument("--json", action="store_true", help="print as JSON")
+    p.set_defaults(func=run)
+
+
+def listing() -> dict:
+    reg = default_registry()
+    comps = []
+    for kind in KINDS:
+        for comp in sorted(reg.components[kind].values(), key=lambda c: c.name):
+            comps.append({
+                "kind": kind, "name": comp.name, "plugin": comp.plugin, "summary": comp.summary,
+                "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help}
+                           for p in comp.params],
+            })
+    methods = [{
+        "name": m.name, "plugin": m.plugin, "summary": m.summary,
+        "stack": {k: {"name": c.name, "params": {n: _plain(v) for n, v in c.params.items()}}
+                  for k, c in m.choices.items()},
+    } for m in sorted(reg.methods.values(), key=lambda m: m.name)]
+    return {"components": comps, "methods": methods}
+
+
+def _plain(value):
+    return list(value) if isinstance(value, tuple) else value
+
+
+def run(args) -> int:
+    data = listing()
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    for comp in data["components"]:
+        print(f"{comp['kind']:<15} {comp['name']:<20} [{comp['plugin']}]  {comp['summary']}")
+        for p in comp["params"]:
+            print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}")
+    for m in data["methods"]:
+        parts = ", ".join(f"{k}={c['name']}" for k, c in m["stack"].items())
+        print(f"{'method':<15} {m['name']:<20} [{m['plugin']}]  {m['summary']}")
+        print(f"{'':<17}{parts}")
+    if not data["components"] and not data["methods"]:
+        print("no plugins installed")
+    return 0

@@ -1,0 +1,138 @@
+"""Components and methods as plain data.
+
+A *component* is one interchangeable piece of the planning stack (a task planner, a motion
+backend, an initialiser or a refiner). Plugins describe each with a :class:`Component`:
+its kind, its name, the parameters it accepts (type and default) and a factory. The core
+validates parameters against these declarations before calling the factory, so every
+component gets checked, typed values and a stack file can be rejected with a precise line.
+
+A *method* is a named stack: one choice (name + parameters) per kind, e.g. ``akr``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+from smmp.errors import SmmpError
+
+#: Every component kind, in the order a planning stack uses them.
+KINDS: tuple[str, ...] = ("task_planner", "refiner", "initialiser", "motion_backend")
+
+#: Types a parameter may declare. Lists hold floats (weights, vectors) or strings.
+PARAM_TYPES = ("bool", "int", "float", "str", "list[float]", "list[str]")
+
+
+@dataclass(frozen=True)
+class Param:
+    """One declared parameter of a component."""
+
+    name: str
+    type: str
+    default: Any
+    help: str = ""
+    choices: tuple | None = None
+
+    def __post_init__(self) -> None:
+        if self.type not in PARAM_TYPES:
+            raise ValueError(f"parameter {self.name!r}: type must be one of {PARAM_TYPES}")
+        if self.default is not None:
+            object.__setattr__(self, "default", self.check(self.default, f"default of {self.name}"))
+
+    def check(self, value: Any, where: str) -> Any:
+        """Return ``value`` coerced to this parameter's type, or raise :class:`SmmpError`."""
+        ok, out = _coerce(self.type, value)
+        if not ok:
+            raise SmmpError(f"{where}: expected {self.type}, got {type(value).__name__} {value!r}")
+        if self.choices is not None and out not in self.choices:
+            allowed = ", ".join(map(str, self.choices))
+            raise SmmpError(f"{where}: {out!r} is not one of: {allowed}")
+        return out
+
+
+def _coerce(kind: str, value: Any) -> tuple[bool, Any]:
+    if kind == "bool":
+        return isinstance(value, bool), value
+    if kind == "int":
+        return isinstance(value, int) and not isinstance(value, bool), value
+    if kind == "float":
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return True, float(value)
+        return False, value
+    if kind == "str":
+        return isinstance(value, str), value
+    if kind in ("list[float]", "list[str]"):
+        if not isinstance(value, (list, tuple)):
+            return False, value
+        item = kind[5:-1]
+        out = []
+        for v in value:
+            ok, c = _coerce(item, v)
+            if not ok:
+                return False, value
+            out.append(c)
+        return True, tuple(out)
+    return False, value
+
+
+@dataclass(frozen=True)
+class Component:
+    """A plugin-provided component: declared parameters plus a factory taking them as kwargs."""
+
+    kind: str
+    name: str
+    factory: Callable[..., Any]
+    params: tuple[Param, ...] = ()
+    summary: str = ""
+    plugin: str = ""  # filled in by the registry: which plugin provided it
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"component {self.name!r}: kind must be one of {KINDS}")
+
+    def defaults(self) -> dict[str, Any]:
+        return {p.name: p.default for p in self.params}
+
+    def resolve(self, given: Mapping[str, Any], where: str) -> dict[str, Any]:
+        """Defaults overlaid with ``given``, each value checked; unknown keys rejected."""
+        declared = {p.name: p for p in self.params}
+        out = self.defaults()
+        for key, value in given.items():
+            if key not in declared:
+                allowed = ", ".join(declared) or "(none)"
+                raise SmmpError(
+                    f"{where}.{key}: unknown parameter of {self.kind} {self.name!r}; allowed: {allowed}"
+                )
+            out[key] = declared[key].check(value, f"{where}.{key}")
+        return out
+
+    def create(self, params: Mapping[str, Any] | None = None, where: str = "parameters") -> Any:
+        return self.factory(**self.resolve(params or {}, where))
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A component selected by name with parameter overrides (not yet validated)."""
+
+    name: str
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Method:
+    """A named planning stack, e.g. ``akr`` = fast-downward + window refiner + astar + trajopt."""
+
+    name: str
+    choices: Mapping[str, Choice]
+    summary: str = ""
+    plugin: str = ""
+
+    def __post_init__(self) -> None:
+        unknown = set(self.choices) - set(KINDS)
+        if unknown:
+            raise ValueError(f"method {self.name!r}: unknown kinds {sorted(unknown)}")
+
+
+def with_plugin(item, plugin: str):
+    return dataclasses.replace(item, plugin=plugin)

@@ -1,0 +1,1 @@
+"""Kinematic trees (our data model), URDF import, compilation to pinocchio, inversion."""
