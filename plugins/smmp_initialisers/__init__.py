@@ -1,0 +1,1 @@
+"""Built-in trajectory initialisers (paper appendix "Trajectory Initialization")."""

@@ -1,0 +1,114 @@
+"""The validator: one strict, backend-independent judgement of every trajectory.
+
+A trajectory succeeds when it starts at the start configuration, stays within joint
+limits, keeps the chain constraint, is collision-free when checked densely between
+waypoints, and reaches the task goal. Tolerances (see docs/validation.md):
+
+* joint limits: ``LIMIT_TOL`` rad or m beyond a limit;
+* chain constraint ``h_chain``: max-abs component at most ``CHAIN_TOL`` at every waypoint
+  and ``CHAIN_TOL_DENSE`` at interpolated samples (linear interpolation between two
+  constraint-satisfying waypoints drifts to second order in the step);
+* collision: no pair with signed distance below zero at any sample, where samples are
+  spaced so that no link frame moves more than ``resolution`` (half the safety distance,
+  at most 2 cm) between two of them;
+* goal: the task goal's own tolerance at the last waypoint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from smmp.goals import goal_error, goal_reached
+from smmp.motion import MotionProblem, Trajectory
+
+LIMIT_TOL = 1e-6
+START_TOL = 1e-6
+CHAIN_TOL = 5e-3
+CHAIN_TOL_DENSE = 2e-2
+MAX_RESOLUTION = 0.02
+
+
+@dataclass
+class Validation:
+    success: bool
+    reason: str = ""
+    checks: dict = field(default_factory=dict)
+
+
+def _frame_positions(model, data, q) -> np.ndarray:
+    pin.framesForwardKinematics(model, data, q)
+    return np.array([f.translation for f in data.oMf])
+
+
+def colliding_pair(compiled, q) -> str | None:
+    """Names of the first colliding geometry pair at ``q``, or None if collision-free."""
+    gm, gd = compiled.geom_model, compiled.geom_data
+    if not pin.computeCollisions(compiled.model, compiled.data, gm, gd, q, True):
+        return None
+    for k, res in enumerate(gd.collisionResults):
+        if res.isCollision():
+            pair = gm.collisionPairs[k]
+            return f"{gm.geometryObjects[pair.first].name} vs {gm.geometryObjects[pair.second].name}"
+    return "unknown pair"
+
+
+def dense_samples(compiled, waypoints: np.ndarray, resolution: float):
+    """Yield ``(t, q)`` with fractional waypoint index ``t``, waypoints included."""
+    model, data = compiled.model, compiled.data
+    prev = _frame_positions(model, data, waypoints[0])
+    yield 0.0, waypoints[0]
+    for i in range(1, len(waypoints)):
+        cur = _frame_positions(model, data, waypoints[i])
+        # 1.5x: chord vs arc for rotating frames between the two ends
+        steps = max(1, int(np.ceil(1.5 * np.max(np.linalg.norm(cur - prev, axis=1)) / resolution)))
+        for s in range(1, steps + 1):
+            a = s / steps
+            yield i - 1 + a, (1 - a) * waypoints[i - 1] + a * waypoints[i]
+        prev = cur
+
+
+def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
+    akr = problem.akr
+    compiled = akr.compiled
+    if traj is None or len(traj.waypoints) == 0:
+        return Validation(False, "no trajectory")
+    W = np.asarray(traj.waypoints, dtype=float)
+    if list(traj.joint_names) != list(compiled.joint_names) or W.ndim != 2 or W.shape[1] != len(compiled.joint_names):
+        return Validation(False, "trajectory joints do not match the AKR")
+    if not np.all(np.isfinite(W)):
+        return Validation(False, "trajectory has non-finite values")
+    checks: dict = {"waypoints": len(W)}
+    if np.max(np.abs(W[0] - problem.q_start)) > START_TOL:
+        return Validation(False, "trajectory does not start at the start configuration", checks)
+    lo, hi = compiled.lower, compiled.upper
+    over = np.maximum(W - hi, lo - W).max(axis=0)
+    if np.max(over) > LIMIT_TOL:
+        j = int(np.argmax(over))
+        return Validation(False, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
+
+    resolution = min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
+    has_chain = akr.chain is not None
+    worst_chain = 0.0
+    samples = 0
+    for t, q in dense_samples(compiled, W, resolution):
+        samples += 1
+        if has_chain:
+            err = float(np.max(np.abs(akr.chain_residual(q))))
+            tol = CHAIN_TOL if float(t).is_integer() else CHAIN_TOL_DENSE
+            worst_chain = max(worst_chain, err)
+            if err > tol:
+                checks.update(samples=samples, chain_error=err)
+                return Validation(False, f"chain constraint: error {err:.3g} at waypoint {t:.2f} (tol {tol:g})", checks)
+        pair = colliding_pair(compiled, q)
+        if pair is not None:
+            checks.update(samples=samples)
+            return Validation(False, f"collision: {pair} at waypoint {t:.2f}", checks)
+    checks.update(samples=samples, chain_error=worst_chain, resolution=resolution)
+    err, ang = goal_error(akr, W[-1], problem.goal)
+    checks.update(goal_error=err, goal_angle_error=ang)
+    if not goal_reached(akr, W[-1], problem.goal):
+        return Validation(False, f"goal: error {err:.3g} (tol {problem.goal.tolerance:g}), angle {ang:.3g}", checks)
+    return Validation(True, "", checks)
