@@ -1,0 +1,1 @@
+"""Built-in refiners: goal-configuration selection for actions."""

@@ -1,0 +1,28 @@
+"""Single-action goal selection (no look-ahead, the paper's ``l = 0``).
+
+Samples valid goal configurations by IK from seeded random starts and keeps the one of
+least weighted travel from the current configuration, like the authors' goal choice
+"by weighted joint distance".
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from smmp.ik import weighted_distance
+from smmp.refine import GoalRequest, candidate_goals
+
+
+class NearestGoal:
+    def __init__(self, candidates: int, max_tries: int, collision_margin: float):
+        self.candidates = candidates
+        self.max_tries = max_tries
+        self.collision_margin = collision_margin
+
+    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
+        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin)
+        if not found:
+            return None
+        q0 = request.problem.q_start
+        costs = [weighted_distance(q0, q, request.weights) for q in found]
+        return found[int(np.argmin(costs))]
