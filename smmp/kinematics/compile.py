@@ -65,6 +65,7 @@ class CompiledModel:
     pair_geoms: np.ndarray  # (k, 2) geometry indices of each collision pair
     pair_joints: np.ndarray  # (k, 2) pinocchio joint ids of both geometries
     pair_names: list[tuple[str, str]]  # owners of both geometries
+    cache: dict = field(default_factory=dict, repr=False)  # derived data of other modules
     _margin: float = field(default=0.0, repr=False)
 
     @property
