@@ -70,6 +70,32 @@ def test_link_poses_equal_numpy_fk_also_for_inverted_trees(case):
         np.testing.assert_allclose(c.link_pose(qv, new_root), truth[new_root], atol=1e-9)
 
 
+@seed(8)
+@settings(max_examples=30, deadline=None)
+@given(random_tree())
+def test_q_order_is_insertion_order_and_jacobians_are_right_on_random_trees(case):
+    tree, _, q, world = case
+    c = compile_tree(tree, root_pose=world)
+    assert c.joint_names == [j.name for j in tree.moving_joints()]
+    qv = np.array([q[n] for n in c.joint_names])
+    for link in tree.links:
+        J = c.frame_jacobian(qv, link)
+        for i in range(c.nq):
+            dq = np.zeros(c.nq)
+            dq[i] = 1e-6
+            dp = (c.link_pose(qv + dq, link)[:3, 3] - c.link_pose(qv - dq, link)[:3, 3]) / 2e-6
+            np.testing.assert_allclose(J[:3, i], dp, atol=1e-6)
+
+
+def test_a_tree_listed_child_first_is_compiled_depth_first():
+    t = arm()
+    shuffled = KinematicTree(t.name, t.root, dict(t.links))
+    for name in ["j3", "j2", "tool_fix", "j1", "mast_fix"]:
+        shuffled.add_joint(t.joints[name])
+    c = compile_tree(shuffled)
+    assert c.joint_names == ["j1", "j2", "j3"]
+
+
 def test_frame_jacobian_matches_finite_differences():
     c = compile_tree(arm())
     q = np.array([0.3, -0.7, 0.05])

@@ -159,7 +159,7 @@ def distance_jacobian(c: CompiledModel, res: PairDistances) -> np.ndarray:
     if len(res.pair_ids) == 0:
         return np.zeros((0, c.nq))
     support = _broadphase(c).support
-    J = c.data.J
+    J = c.data.J.reshape(6, c.model.nv)  # eigenpy returns a vector when nv == 1
     joints = c.pair_joints[res.pair_ids]
     n = res.normal
     lin = n @ J[:3]

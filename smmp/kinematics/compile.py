@@ -4,9 +4,9 @@ The tree stays the source of truth; a :class:`CompiledModel` is a cache for fast
 Jacobians and collision queries. Conventions:
 
 - every moving joint is one pinocchio joint with nq = nv = 1, so ``q[i]`` is the value of
-  ``joint_names[i]``: the moving joints in depth-first, parent-first order from the root
-  (children in insertion order). That is the tree's insertion order whenever the tree was
-  built parent-first depth-first, as ``load_urdf``, ``invert_tree`` and ``build_akr`` do.
+  ``joint_names[i]``: the tree's moving joints in insertion order. That needs insertion
+  order to be parent-first (``load_urdf``, ``invert_tree`` and ``build_akr`` guarantee it);
+  a tree that is not gets depth-first, parent-first order instead.
 - axes equal to +-x/y/z use ``JointModelRX/RY/RZ/PX/PY/PZ`` (a negative axis is handled by
   turning the joint frame by pi, invisible to users); other axes the ``...Unaligned`` models.
 - fixed joints are not pinocchio joints: their child links are frames on the parent joint.
@@ -104,8 +104,9 @@ class CompiledModel:
 
     def frame_jacobian(self, q, link: str, reference=LOCAL_WORLD_ALIGNED) -> np.ndarray:
         """6 x nq Jacobian (linear; angular) of ``link``'s frame."""
-        return pin.computeFrameJacobian(self.model, self.data, np.asarray(q, dtype=float),
-                                        self.frame_id(link), reference)
+        J = pin.computeFrameJacobian(self.model, self.data, np.asarray(q, dtype=float),
+                                     self.frame_id(link), reference)
+        return J.reshape(6, self.model.nv)  # eigenpy turns a 6x1 matrix into a vector
 
     def set_margin(self, margin: float) -> None:
         """Security margin of every collision request (collision means distance < margin)."""
@@ -137,7 +138,7 @@ def compile_tree(tree: KinematicTree, root_pose=None, static: Iterable[StaticObs
     link_joint = {tree.root: 0}
     link_place = {tree.root: root_pose}  # link frame in its pinocchio joint frame
     names, lower, upper, velocity = [], [], [], []
-    for j in _preorder(tree):
+    for j in _build_order(tree):
         pj, P = link_joint[j.parent], link_place[j.parent]
         if j.type == "fixed":
             link_joint[j.child], link_place[j.child] = pj, P @ j.origin
@@ -194,6 +195,16 @@ def compile_tree(tree: KinematicTree, root_pose=None, static: Iterable[StaticObs
         pair_joints=np.array([[geom_joint[a], geom_joint[b]] for a, b in pairs], dtype=int).reshape(-1, 2),
         pair_names=[(owner[a], owner[b]) for a, b in pairs],
     )
+
+
+def _build_order(tree: KinematicTree) -> list[Joint]:
+    """Insertion order if every joint's parent link is placed before it, else depth-first."""
+    placed = {tree.root}
+    for j in tree.joints.values():
+        if j.parent not in placed:
+            return _preorder(tree)
+        placed.add(j.child)
+    return list(tree.joints.values())
 
 
 def _preorder(tree: KinematicTree) -> list[Joint]:
