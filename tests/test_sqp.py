@@ -1,0 +1,366 @@
+"""The TrajOpt-style SQP core (plugins/smmp_trajopt/sqp.py), independent of any robot."""
+
+import time
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from smmp_trajopt import sqp
+from smmp_trajopt.sqp import (
+    ConstraintGroup,
+    LinearConstraints,
+    SparsityPattern,
+    SQPProblem,
+    SQPSettings,
+    acceleration_limit_rows,
+    difference_matrix,
+    fixed_waypoint_rows,
+    pin_waypoint,
+    quadratic_cost,
+    smoothness_cost,
+    solve_sqp,
+    stack_linear,
+    velocity_limit_rows,
+    waypoint_bounds,
+)
+
+# ---- objective and linear rows -------------------------------------------------------
+
+
+def explicit_smoothness(q, wv, wa):
+    T = q.shape[0]
+    vel = sum(np.sum((wv * (q[t + 1] - q[t])) ** 2) for t in range(T - 1))
+    acc = sum(np.sum((wa * (q[t + 1] - 2 * q[t] + q[t - 1])) ** 2) for t in range(1, T - 1))
+    return vel + acc
+
+
+@pytest.mark.parametrize("T,n", [(2, 1), (3, 2), (7, 4), (30, 12)])
+def test_objective_matrix_equals_the_explicit_sum(T, n):
+    rng = np.random.default_rng(T * 100 + n)
+    wv, wa = rng.uniform(0.1, 3.0, n), rng.uniform(0.1, 3.0, n)
+    P = smoothness_cost(T, n, wv, wa)
+    assert P.shape == (T * n, T * n)
+    assert abs(P - P.T).max() < 1e-12
+    for _ in range(3):
+        q = rng.normal(size=(T, n))
+        value, _ = quadratic_cost(P, None, q.ravel())
+        assert value == pytest.approx(explicit_smoothness(q, wv, wa), rel=1e-12, abs=1e-12)
+
+
+def test_objective_gradient_matches_finite_differences():
+    T, n = 6, 3
+    rng = np.random.default_rng(1)
+    P = smoothness_cost(T, n, rng.uniform(0.5, 2, n), rng.uniform(0.5, 2, n))
+    c = rng.normal(size=T * n)
+    x = rng.normal(size=T * n)
+    _, grad = quadratic_cost(P, c, x)
+    h = 1e-6
+    fd = np.array([
+        (quadratic_cost(P, c, x + h * e)[0] - quadratic_cost(P, c, x - h * e)[0]) / (2 * h)
+        for e in np.eye(T * n)
+    ])
+    np.testing.assert_allclose(grad, fd, atol=1e-6)
+
+
+def test_difference_and_limit_rows():
+    T, n = 5, 2
+    rng = np.random.default_rng(2)
+    q = rng.normal(size=(T, n))
+    np.testing.assert_allclose((difference_matrix(T, n, 1) @ q.ravel()).reshape(T - 1, n), np.diff(q, axis=0))
+    np.testing.assert_allclose(
+        (difference_matrix(T, n, 2) @ q.ravel()).reshape(T - 2, n), q[2:] - 2 * q[1:-1] + q[:-2]
+    )
+    vel = velocity_limit_rows(T, n, [0.5, np.inf])  # an unlimited DoF gets no rows
+    assert vel.rows == T - 1
+    np.testing.assert_allclose(vel.u, 0.5)
+    acc = acceleration_limit_rows(T, n, 0.3)
+    assert acc.rows == (T - 2) * n
+    fixed = fixed_waypoint_rows(T, n, -1, [1.0, 2.0])
+    np.testing.assert_allclose(fixed.A @ q.ravel(), q[-1])
+    np.testing.assert_allclose(fixed.l, [1.0, 2.0])
+    both = stack_linear(vel, None, acc)
+    assert both.rows == vel.rows + acc.rows
+    lb, ub = waypoint_bounds(T, [-1, -2], [1, 2])
+    lb, ub = pin_waypoint(lb, ub, n, 0, [0.25, -0.5])
+    np.testing.assert_allclose(lb[:2], [0.25, -0.5])
+    np.testing.assert_allclose(ub[:2], [0.25, -0.5])
+    np.testing.assert_allclose(lb[2:], np.tile([-1, -2], T - 1))
+
+
+def test_waypoint_pattern_layout():
+    p = SparsityPattern.waypoint_rows(4, 3, rows_per_waypoint=2, waypoints=[1, 3], dofs=[0, 2])
+    assert p.rows == 4 and p.nnz == 8
+    np.testing.assert_array_equal(p.indices, [3, 5, 3, 5, 9, 11, 9, 11])
+
+
+# ---- the QP assembly ------------------------------------------------------------------
+
+
+def test_qp_matrix_updates_land_in_the_right_slots():
+    """The index maps into A.data reproduce the explicit block matrix."""
+    N = 5
+    rng = np.random.default_rng(3)
+    pe = SparsityPattern.from_rows([[0, 3], [1]])
+    pi = SparsityPattern.from_rows([[4, 0, 2], [], [1, 2]])
+    dummy = lambda x: (np.zeros(2), np.zeros(3))  # noqa: E731
+    groups = [ConstraintGroup("e", "eq", pe, dummy), ConstraintGroup("i", "ineq", pi, dummy)]
+    lin = LinearConstraints(sp.csr_matrix(rng.normal(size=(2, N))), -np.ones(2), np.ones(2))
+    problem = SQPProblem(P=sp.identity(N), linear=lin, groups=groups)
+    eq = sqp._Groups([groups[0]], N)
+    ineq = sqp._Groups([groups[1]], N)
+    qp = sqp._QP(problem, eq, ineq, SQPSettings())
+    je, ji = rng.normal(size=pe.nnz), rng.normal(size=pi.nnz)
+    qp.set_linearisation(je, np.zeros(2), ji, np.zeros(3))
+    A = sp.csc_matrix((qp.Ax, qp.A_indices, qp.A_indptr), shape=(qp.m, qp.nz)).toarray()
+    Je = sp.csr_matrix((je, pe.indices, pe.indptr), shape=(2, N)).toarray()
+    Ji = sp.csr_matrix((ji, pi.indices, pi.indptr), shape=(3, N)).toarray()
+    Z = np.zeros
+    expected = np.block([
+        [np.eye(N), Z((N, 2)), Z((N, 3))],
+        [lin.A.toarray(), Z((2, 2)), Z((2, 3))],
+        [Je, -np.eye(2), Z((2, 3))],
+        [Je, np.eye(2), Z((2, 3))],
+        [Ji, Z((3, 2)), -np.eye(3)],
+        [Z((3, N)), Z((3, 2)), np.eye(3)],
+    ])
+    np.testing.assert_array_equal(A, expected)
+
+
+# ---- solving --------------------------------------------------------------------------
+
+T2, N2 = 20, 2
+START, GOAL = np.array([-2.0, 0.0]), np.array([2.0, 0.0])
+
+
+def disc_group(centre=(0.0, 0.0), radius=1.0, jac_scale=1.0):
+    centre = np.asarray(centre, float)
+
+    def evaluate(x):
+        p = x.reshape(-1, 2)
+        d = p - centre
+        r = np.linalg.norm(d, axis=1)
+        return radius - r, jac_scale * (-d / r[:, None])  # signed-distance inequality
+
+    return ConstraintGroup("disc", "ineq", SparsityPattern.waypoint_rows(T2, N2, 1), evaluate)
+
+
+def point_problem(groups, *, pin_goal=True, linear=None):
+    P = smoothness_cost(T2, N2, 1.0, 1.0)
+    lb, ub = waypoint_bounds(T2, [-5, -5], [5, 5])
+    lb, ub = pin_waypoint(lb, ub, N2, 0, START)
+    if pin_goal:
+        lb, ub = pin_waypoint(lb, ub, N2, -1, GOAL)
+    return SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups)
+
+
+def straight_line(bump=0.1):
+    s = np.linspace(0, 1, T2)
+    return np.stack([np.linspace(START[0], GOAL[0], T2), bump * np.sin(np.pi * s)], 1).ravel()
+
+
+def test_point_trajectory_avoids_a_disc():
+    problem = point_problem([disc_group()], linear=velocity_limit_rows(T2, N2, 0.5))
+    result = solve_sqp(problem, straight_line())
+    assert result.status == "converged" and result.converged and result.feasible
+    q = result.x.reshape(T2, N2)
+    assert np.all(np.linalg.norm(q, axis=1) >= 1.0 - SQPSettings().constraint_tolerance)
+    np.testing.assert_array_equal(q[0], START)  # pinned through bounds: exact
+    np.testing.assert_array_equal(q[-1], GOAL)
+    assert result.violations["disc"] <= 5e-3
+    assert np.all(np.abs(np.diff(q, axis=0)) <= 0.5 + 1e-3)
+    assert result.iterations >= 2 and result.qp_solves >= result.iterations
+    # it went around, not through: the straight line was 0.1 off the centre
+    assert np.max(np.abs(q[:, 1])) > 0.9
+
+
+def test_points_on_a_circle_equality():
+    radius = 1.5
+
+    def on_circle(x):
+        p = x.reshape(-1, 2)
+        return np.sum(p**2, axis=1) - radius**2, 2 * p
+
+    T, n = 8, 2
+    group = ConstraintGroup("circle", "eq", SparsityPattern.waypoint_rows(T, n, 1), on_circle)
+    P = smoothness_cost(T, n, 1.0, 0.5)
+    c = np.tile([-1.0, 0.0], T)  # pulls every point towards +x
+    rng = np.random.default_rng(4)
+    result = solve_sqp(SQPProblem(P=P, c=c, groups=[group]), rng.normal(size=T * n))
+    assert result.converged
+    r = np.linalg.norm(result.x.reshape(T, n), axis=1)
+    np.testing.assert_allclose(r, radius, atol=5e-3)
+    assert result.violations["circle"] <= 5e-3
+
+
+def test_dense_jacobians_are_accepted():
+    def goal(x):
+        J = np.zeros((2, x.size))
+        J[0, 2 * 5], J[1, 2 * 5 + 1] = 1.0, 1.0
+        return x[10:12] - np.array([0.5, 0.5]), J
+
+    pattern = SparsityPattern.waypoint_rows(T2, N2, 2, waypoints=[5])
+    problem = point_problem([ConstraintGroup("goal", "eq", pattern, goal)])
+    result = solve_sqp(problem, straight_line())
+    assert result.converged
+    np.testing.assert_allclose(result.x[10:12], [0.5, 0.5], atol=5e-3)
+
+
+def test_values_callback_is_used_for_trial_points():
+    calls = {"evaluate": 0, "values": 0}
+    base = disc_group()
+
+    def evaluate(x):
+        calls["evaluate"] += 1
+        return base.evaluate(x)
+
+    def values(x):
+        calls["values"] += 1
+        return base.evaluate(x)[0]
+
+    group = ConstraintGroup("disc", "ineq", base.pattern, evaluate, values=values)
+    result = solve_sqp(point_problem([group]), straight_line())
+    assert result.converged
+    accepted = sum(h.accepted for h in result.history)
+    assert calls["evaluate"] == 1 + accepted  # initial guess + each accepted point
+    assert calls["values"] == sum(np.isfinite(h.actual) for h in result.history)
+
+
+def test_trust_region_shrinks_on_a_bad_model():
+    # the Jacobian points the wrong way: every predicted improvement is a lie
+    problem = point_problem([disc_group(jac_scale=-1.0)])
+    settings = SQPSettings(max_iterations=5)
+    result = solve_sqp(problem, straight_line(), settings)
+    rejected = [i for i, h in enumerate(result.history) if not h.accepted and np.isfinite(h.ratio)]
+    assert rejected, "expected rejected steps"
+    for i in rejected:
+        assert result.history[i].ratio < settings.improve_ratio_threshold
+        nxt = result.history[i + 1] if i + 1 < len(result.history) else None
+        if nxt is not None and not nxt.soc and nxt.penalty == result.history[i].penalty:
+            assert nxt.trust_region == pytest.approx(0.5 * result.history[i].trust_region)
+    assert not result.converged
+
+
+def test_trust_region_expands_after_good_steps():
+    result = solve_sqp(point_problem([disc_group()]), straight_line())
+    h = result.history
+    assert h[0].accepted and h[1].trust_region == pytest.approx(1.5 * h[0].trust_region)
+
+
+def test_time_limit_is_respected():
+    base = disc_group()
+
+    def slow(x):
+        time.sleep(0.02)
+        return base.evaluate(x)
+
+    group = ConstraintGroup("disc", "ineq", base.pattern, slow)
+    settings = SQPSettings(time_limit_s=0.1, max_iterations=10_000, min_approx_improve=-np.inf,
+                           min_approx_improve_frac=-np.inf, step_tolerance=0.0, trust_region_initial=1e-3)
+    result = solve_sqp(point_problem([group]), straight_line(), settings)
+    assert result.status == "time_limit" and not result.converged
+    assert result.time_s < 5.0  # generous: the limit is checked every iteration
+    assert np.all(np.isfinite(result.x))
+
+
+def test_iteration_limit():
+    result = solve_sqp(point_problem([disc_group()]), straight_line(), SQPSettings(max_iterations=1))
+    assert result.status == "iteration_limit" and result.iterations == 1 and not result.converged
+
+
+def test_infeasible_constraints_are_reported_not_raised():
+    def both_sides(x):
+        # x0 >= 1 and x0 <= -1 at the same time
+        J = np.zeros((2, x.size))
+        J[0, 0], J[1, 0] = -1.0, 1.0
+        return np.array([1.0 - x[0], x[0] + 1.0]), J
+
+    group = ConstraintGroup("contradiction", "ineq", SparsityPattern.dense(2, 4), both_sides)
+    result = solve_sqp(SQPProblem(P=sp.identity(4), groups=[group]), np.zeros(4))
+    assert result.status == "infeasible" and not result.converged and not result.feasible
+    assert result.violations["contradiction"] >= 0.99
+    assert result.max_violation == result.violations["contradiction"]
+
+
+def test_unreachable_equality_within_bounds_is_infeasible():
+    def far_circle(x):
+        return np.array([x @ x - 100.0]), 2 * x[None, :]
+
+    group = ConstraintGroup("far", "eq", SparsityPattern.dense(1, 2), far_circle)
+    problem = SQPProblem(P=sp.identity(2), lb=-np.ones(2), ub=np.ones(2), groups=[group])
+    result = solve_sqp(problem, np.array([0.3, 0.2]))
+    assert result.status == "infeasible"
+    assert result.violations["far"] == pytest.approx(98.0, abs=1e-3)  # best is a corner: 100 - 2
+    assert np.all(np.abs(result.x) <= 1.0)
+
+
+def test_inconsistent_hard_linear_constraints_are_infeasible():
+    lin = stack_linear(fixed_waypoint_rows(T2, N2, 0, START), fixed_waypoint_rows(T2, N2, 0, GOAL))
+    problem = SQPProblem(P=smoothness_cost(T2, N2, 1, 1), linear=lin, groups=[disc_group()])
+    result = solve_sqp(problem, straight_line())
+    assert result.status == "infeasible" and "linear" in result.message
+
+
+def test_initial_guess_is_projected_onto_hard_linear_constraints():
+    lin = stack_linear(fixed_waypoint_rows(T2, N2, 0, START + [0.0, 0.5]), velocity_limit_rows(T2, N2, 0.5))
+    problem = SQPProblem(P=smoothness_cost(T2, N2, 1, 1), linear=lin, groups=[disc_group()])
+    result = solve_sqp(problem, straight_line())
+    assert result.converged
+    np.testing.assert_allclose(result.x[:2], START + [0.0, 0.5], atol=1e-4)
+    assert result.linear_violation < 1e-3
+
+
+def test_active_velocity_limits_hold():
+    # 13 steps of at most 0.31 in x for a 4 m trip: the limits bind
+    T, n = 14, 2
+    lin = velocity_limit_rows(T, n, 0.31)
+    lb, ub = waypoint_bounds(T, [-5, -5], [5, 5])
+    lb, ub = pin_waypoint(lb, ub, n, 0, START)
+    lb, ub = pin_waypoint(lb, ub, n, -1, GOAL)
+    g = disc_group(radius=0.5)
+    g = ConstraintGroup("disc", "ineq", SparsityPattern.waypoint_rows(T, n, 1), g.evaluate)
+    problem = SQPProblem(P=smoothness_cost(T, n, 1, 1), lb=lb, ub=ub, linear=lin, groups=[g])
+    x0 = np.stack([np.linspace(-2, 2, T), 0.1 * np.sin(np.linspace(0, np.pi, T))], 1).ravel()
+    result = solve_sqp(problem, x0)
+    assert result.converged
+    steps = np.abs(np.diff(result.x.reshape(T, n), axis=0))
+    assert steps.max() > 0.305  # active
+    assert result.linear_violation < 1e-3
+
+
+def test_determinism():
+    problem = point_problem([disc_group()])
+    a = solve_sqp(problem, straight_line())
+    b = solve_sqp(problem, straight_line())
+    np.testing.assert_array_equal(a.x, b.x)
+    assert a.iterations == b.iterations and a.qp_solves == b.qp_solves
+
+
+def test_malformed_callbacks_raise_value_error():
+    bad = ConstraintGroup("bad", "ineq", SparsityPattern.waypoint_rows(T2, N2, 1), lambda x: (np.zeros(3), np.zeros(6)))
+    with pytest.raises(ValueError, match="bad"):
+        solve_sqp(point_problem([bad]), straight_line())
+    with pytest.raises(ValueError):
+        ConstraintGroup("k", "maybe", SparsityPattern.dense(1, 1), lambda x: None)
+    with pytest.raises(ValueError, match="duplicate"):
+        dup = ConstraintGroup("dup", "eq", SparsityPattern.from_rows([[0, 0]]), lambda x: (np.zeros(1), np.zeros(2)))
+        solve_sqp(point_problem([dup]), straight_line())
+
+
+def test_second_order_correction_speeds_up_sliding_along_an_equality_manifold():
+    # points pulled along a circle they must stay on: plain l1-SQP rejects tangent steps
+    radius = 1.5
+
+    def on_circle(x):
+        p = x.reshape(-1, 2)
+        return np.sum(p**2, axis=1) - radius**2, 2 * p
+
+    T, n = 8, 2
+    group = ConstraintGroup("circle", "eq", SparsityPattern.waypoint_rows(T, n, 1), on_circle)
+    problem = SQPProblem(P=smoothness_cost(T, n, 1.0, 0.5), c=np.tile([-1.0, 0.0], T), groups=[group])
+    x0 = np.random.default_rng(4).normal(size=T * n)
+    with_soc = solve_sqp(problem, x0, SQPSettings(max_iterations=60))
+    without = solve_sqp(problem, x0, SQPSettings(max_iterations=60, second_order_correction=False))
+    assert with_soc.converged
+    assert any(h.soc and h.accepted for h in with_soc.history)
+    assert with_soc.iterations < without.iterations
