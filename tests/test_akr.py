@@ -223,3 +223,21 @@ def test_named_q_defaults_object_joints_to_their_grasp_values(door_akr):
     np.testing.assert_allclose(named, q)
     with pytest.raises(SmmpError, match="unknown joint"):
         akr.named_q({"elbow": 1.0})
+
+
+def test_build_robot_akr_takes_height_limits_and_velocities_from_the_robot_model():
+    from types import SimpleNamespace
+
+    from smmp.kinematics.akr import build_robot_akr
+    robot = SimpleNamespace(tree=synthetic_arm(), ee_link="tool0", base="floating", base_height=1.0,
+                            base_limits={"base_z": (-0.8, 1.5), "base_pitch": (-0.7, 0.7)},
+                            velocity={"base_x": 1.0, "base_z": 2.0, "j1": 3.0})
+    akr = build_robot_akr(robot)
+    c = akr.compiled
+    i = {n: k for k, n in enumerate(akr.joint_names)}
+    assert (c.lower[i["base_z"]], c.upper[i["base_z"]]) == (-0.8, 1.5)
+    assert (c.lower[i["base_pitch"]], c.upper[i["base_pitch"]]) == (-0.7, 0.7)
+    assert (c.lower[i["base_x"]], c.upper[i["base_x"]]) == (-10, 10)
+    assert (c.velocity[i["base_x"]], c.velocity[i["base_z"]], c.velocity[i["base_y"]]) == (1.0, 2.0, 5.0)
+    pose = c.link_pose(akr.q_from([1, 2, 0.5, 0, 0, 0], np.zeros(5)), "base_link")
+    np.testing.assert_allclose(pose[:3, 3], [1, 2, 1.5])

@@ -140,3 +140,11 @@ def test_no_close_pairs_gives_empty_rows(model):
     d, J, ids = distance_rows(model, far, margin=0.01)
     assert d.shape == (0,) and J.shape == (0, model.nq) and ids.shape == (0,)
     assert len(close_pairs(model, far, 0.01).pair_ids) == 0
+
+
+def test_collision_checks_after_distance_rows_still_see_every_pair(model):
+    for q in random_configurations(model, 30, seed=9):
+        distance_rows(model, q, margin=-1.0)  # no candidates
+        distance_rows(model, q, margin=0.01)  # a few candidates
+        full = pair_distances(model, q)
+        assert model.in_collision(q, margin=0.05) == bool((full.distance < 0.05).any())

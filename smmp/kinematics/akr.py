@@ -13,9 +13,11 @@ Virtual base (joints named as below, q in this order):
   ``base_roll`` (about the new x, [-pi, pi]); velocity limit 5. The rotation is
   Rz(yaw) Ry(pitch) Rx(roll), the URDF rpy convention.
 
-The robot tree's root frame is placed at ``(x, y, base_height)`` with the base rotation;
-``base_height`` defaults to 0 because the robot tree already gives its geometry (and its
-base frame height, e.g. 0.145 m) relative to its root on the floor.
+The robot tree's root frame (the base frame) is placed at ``(x, y, base_height [+ z])`` with
+the base rotation, i.e. ``translation(x, y, base_height + z) @ Rz(yaw) Ry(pitch) Rx(roll)``,
+the convention of ``smmp.robot.RobotModel.base_pose``. Pass the robot's ``base_height``
+(0.145 m for the mobile UR5e); the default 0 suits trees rooted on the floor.
+:func:`build_robot_akr` takes all of that from a robot model.
 
 AKR q order: base joints, the robot's moving joints (robot tree order), the object joints on
 the path from the grasped link to the object's old root (object joints elsewhere are frozen
@@ -124,9 +126,12 @@ class AKR:
         return q
 
     def named_q(self, values: Mapping[str, float]) -> np.ndarray:
-        """AKR q from values by joint name (absent: grasp-time object value, else 0)."""
+        """AKR q from values by joint name (absent: grasp-time object value, else 0).
+
+        Names of frozen side-branch object joints are accepted and ignored.
+        """
         defaults = dict(self.obj.joint_values) if self.obj else {}
-        unknown = set(values) - set(self.joint_names)
+        unknown = set(values) - set(self.joint_names) - set(self.frozen_object_values)
         if unknown:
             raise SmmpError(f"AKR: unknown joint(s) {sorted(unknown)} (joints: {', '.join(self.joint_names)})")
         return np.array([float(values.get(n, defaults.get(n, 0.0))) for n in self.joint_names])
@@ -175,8 +180,12 @@ def _skew(v) -> np.ndarray:
 
 def build_akr(robot_tree: KinematicTree, ee_link: str, base: str = "planar", obj: GraspedObject | None = None,
               static: Iterable[StaticObstacle] = (), disabled_pairs: Iterable[Sequence[str]] = (),
-              base_height: float = 0.0, self_collision: bool = True) -> AKR:
+              base_height: float = 0.0, base_limits: Mapping[str, tuple[float, float]] | None = None,
+              base_velocity: Mapping[str, float] | None = None, self_collision: bool = True) -> AKR:
     """Build and compile the AKR of ``robot_tree`` (+ the grasped ``obj``) in a static scene.
+
+    ``base_limits`` / ``base_velocity`` override the default limits of virtual base joints
+    by name (other names in them are ignored, so a robot's full velocity table can be passed).
 
     Pairs disabled automatically: the grasped link rides rigidly on the end effector (so it
     is never checked against links fixed to it); for a ``fixed`` root, the object's parts
@@ -193,13 +202,15 @@ def build_akr(robot_tree: KinematicTree, ee_link: str, base: str = "planar", obj
     base_names, parent = [], WORLD
     spec = _BASE_JOINTS[base]
     for k, (name, jtype, axis, lo, hi) in enumerate(spec):
+        lo, hi = (base_limits or {}).get(name, (lo, hi))
+        velocity = float((base_velocity or {}).get(name, BASE_VELOCITY))
         child = robot_tree.root if k == len(spec) - 1 else f"{name}_link"
         origin = np.eye(4)
         if k == 0:
             origin[2, 3] = base_height
         if child != robot_tree.root:
             tree.add_link(Link(child))
-        tree.add_joint(Joint(name, jtype, parent, child, origin, axis.copy(), lo, hi, BASE_VELOCITY))
+        tree.add_joint(Joint(name, jtype, parent, child, origin, axis.copy(), float(lo), float(hi), velocity))
         base_names.append(name)
         parent = child
     _add_links(tree, robot_tree, robot_tree.name)
@@ -281,3 +292,13 @@ def _rigid_with_root(obj: GraspedObject, frozen: Mapping[str, float]) -> list[st
         out.append(link)
         todo.extend(j.child for j in ot.child_joints(link) if j.type == "fixed" or j.name in frozen)
     return out
+
+
+def build_robot_akr(robot, obj: GraspedObject | None = None, static: Iterable[StaticObstacle] = (),
+                    disabled_pairs: Iterable[Sequence[str]] = (), self_collision: bool = True) -> AKR:
+    """:func:`build_akr` for a robot model with ``tree``, ``ee_link``, ``base``, ``base_height``,
+    ``base_limits`` and ``velocity`` (duck-typed: ``smmp.robot.RobotModel``)."""
+    return build_akr(robot.tree, robot.ee_link, base=robot.base, obj=obj, static=static,
+                     disabled_pairs=disabled_pairs, base_height=robot.base_height,
+                     base_limits=getattr(robot, "base_limits", None), base_velocity=getattr(robot, "velocity", None),
+                     self_collision=self_collision)

@@ -3,8 +3,9 @@
 Hot path of the trajectory optimiser (waypoints x iterations calls), so per-pair Python is
 kept to the pairs that matter: a numpy broad phase bounds every pair's distance from below
 (bounding sphere of each moving geometry vs the world-aligned bounding box of each static
-geometry, or vs the other moving geometry's sphere), and coal computes exact distances only for pairs
-whose bound is below the margin. Reading a coal result from Python costs about as much as
+geometry, or vs the other moving geometry's sphere), and coal computes exact distances only
+for pairs whose bound is below the margin (one ``computeDistances`` call with just those
+pairs active; activation is restored afterwards, so ``computeCollisions`` sees all pairs). Reading a coal result from Python costs about as much as
 computing it (STACK.md §2), which is why we do not read all of them.
 
 Conventions (coal): the normal ``n`` points from geometry 1 to geometry 2 of a pair and
@@ -65,6 +66,8 @@ class _BroadPhase:
         mg = pg[self.self_pairs]
         self.m_a, self.m_b, self.m_r = mg[:, 0], mg[:, 1], radii[mg[:, 0]] + radii[mg[:, 1]]
         self.npairs = len(pg)
+        self.all_active = np.zeros((gm.ngeoms, gm.ngeoms), dtype=bool)
+        self.all_active[pg[:, 0], pg[:, 1]] = True
         # support[j, v] = 1 if velocity v moves joint j (rows of the world Jacobian to keep)
         self.support = np.zeros((model.njoints, model.nv))
         for j in range(1, model.njoints):
@@ -141,12 +144,45 @@ def pair_distances(c: CompiledModel, q, pair_ids=None) -> PairDistances:
 
 
 def close_pairs(c: CompiledModel, q, margin: float) -> PairDistances:
-    """Exact results for exactly the pairs with signed distance below ``margin``."""
-    _place(c, q)
-    cand = np.nonzero(_broadphase(c).lower_bounds(c) < margin)[0]
-    res = _exact(c, cand)
-    keep = res.distance < margin
-    return PairDistances(res.pair_ids[keep], res.distance[keep], res.p1[keep], res.p2[keep], res.normal[keep])
+    """Exact results for exactly the pairs with signed distance below ``margin``.
+
+    Only broad-phase candidates are computed (coal, in one C++ call, by activating just
+    those pairs for the call) and read; witness points only for pairs below the margin.
+    """
+    q = np.asarray(q, dtype=float)
+    model, data, gm, gd = c.model, c.data, c.geom_model, c.geom_data
+    pin.computeJointJacobians(model, data, q)  # FK too; the Jacobian rows need data.J
+    bp = _broadphase(c)
+    cand = np.nonzero(bp.lower_bounds(c) < margin)[0]
+    if len(cand) == 0:
+        return _empty()
+    active = np.zeros((gm.ngeoms, gm.ngeoms), dtype=bool)
+    pg = c.pair_geoms[cand]
+    active[pg[:, 0], pg[:, 1]] = True
+    gd.setActiveCollisionPairs(gm, active, True)
+    try:
+        pin.computeDistances(model, data, gm, gd, q)
+    finally:
+        gd.setActiveCollisionPairs(gm, bp.all_active, True)
+    results = gd.distanceResults
+    ids, dist, p1, p2, n = [], [], [], [], []
+    for k in cand.tolist():
+        r = results[k]
+        d = r.min_distance
+        if d < margin:
+            ids.append(k)
+            dist.append(d)
+            p1.append(r.getNearestPoint1())
+            p2.append(r.getNearestPoint2())
+            n.append(r.normal)
+    m = len(ids)
+    return PairDistances(np.array(ids, dtype=int), np.array(dist, dtype=float), np.array(p1).reshape(m, 3),
+                         np.array(p2).reshape(m, 3), np.array(n).reshape(m, 3))
+
+
+def _empty() -> PairDistances:
+    z = np.zeros((0, 3))
+    return PairDistances(np.zeros(0, dtype=int), np.zeros(0), z, z.copy(), z.copy())
 
 
 def distance_jacobian(c: CompiledModel, res: PairDistances) -> np.ndarray:
