@@ -14,6 +14,7 @@ from typing import Callable
 import numpy as np
 
 from smmp.goals import goal_reached, task_residual
+from smmp.kinematics.collision import distance_rows
 from smmp.motion import Deadline, TaskGoal
 
 
@@ -24,11 +25,12 @@ class IKSettings:
     step_limit: float = 0.4  # max-abs joint change per iteration (rad or m)
     chain_tol: float = 1e-3  # below the validator's tolerance, so goals validate
     goal_margin: float = 0.5  # solutions must reach the goal within this fraction of its tolerance
+    collision_weight: float = 1.0  # of the hinge rows pushing close pairs apart
 
 
 def _stacked(akr, q, goal):
     r, J = task_residual(akr, q, goal)
-    if akr.chain is not None:
+    if akr.chain_dim > 0:
         rc, Jc = akr.chain_residual(q), akr.chain_jacobian(q)
         r, J = np.concatenate([rc, r]), np.vstack([Jc, J])
     return r, J
@@ -44,47 +46,71 @@ def _tight(goal: TaskGoal, margin: float) -> TaskGoal:
 
 
 def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSettings(),
-             active: np.ndarray | None = None) -> tuple[np.ndarray, bool]:
-    """Damped least squares from ``q0``; ``active`` masks the joints IK may move."""
+             active: np.ndarray | None = None, collision_margin: float | None = None) -> tuple[np.ndarray, bool]:
+    """Damped least squares from ``q0``; ``active`` masks the joints IK may move.
+
+    With ``collision_margin``, pairs closer than it join the least-squares problem as
+    hinge rows pushing them apart (weight ``collision_weight``); a solution must then be
+    clear of every pair by the margin as well.
+    """
     lo, hi = akr.compiled.lower, akr.compiled.upper
     q = np.clip(np.asarray(q0, dtype=float).copy(), lo, hi)
     mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
     tight = _tight(goal, settings.goal_margin)
+    avoiding = False
     for _ in range(settings.max_iterations):
         r, J = _stacked(akr, q, goal)
-        if _converged(akr, q, tight, settings):
+        clear = True
+        if collision_margin is not None and (avoiding or _converged(akr, q, tight, settings)):
+            avoiding = True  # collisions are only pushed apart near a solution: cheaper
+            d, Jd, _ = distance_rows(akr.compiled, q, collision_margin)
+            if len(d):
+                clear = False
+                w = settings.collision_weight
+                r, J = np.concatenate([r, w * (d - collision_margin)]), np.vstack([J, w * Jd])
+        if clear and _converged(akr, q, tight, settings):
             return q, True
         Ja = J[:, mask]
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
         dq *= min(1.0, settings.step_limit / max(1e-12, np.max(np.abs(dq))))
         q[mask] = np.clip(q[mask] + dq, lo[mask], hi[mask])
+    if collision_margin is not None and akr.compiled.in_collision(q, collision_margin):
+        return q, False
     return q, _converged(akr, q, tight, settings)
 
 
 def _converged(akr, q, goal, settings) -> bool:
-    if akr.chain is not None and np.max(np.abs(akr.chain_residual(q))) > settings.chain_tol:
+    if akr.chain_dim > 0 and np.max(np.abs(akr.chain_residual(q))) > settings.chain_tol:
         return False
     return goal_reached(akr, q, goal)
 
 
 def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
-                fixed: dict[int, float] | None = None) -> Callable[[np.random.Generator], np.ndarray]:
-    """Seeds with the base uniformly in an annulus around ``target_xy`` facing anywhere,
-    arm joints uniform within limits, and ``fixed`` joints (index -> value) set."""
+                fixed: dict[int, float] | None = None, free_xy: Callable[[np.ndarray], bool] | None = None,
+                arm_spread: float | None = 0.3, tries: int = 100) -> Callable[[np.random.Generator], np.ndarray]:
+    """IK seeds: the base uniformly in an annulus around ``target_xy`` (on a cell
+    ``free_xy`` accepts, when given), facing anywhere; the arm at ``q_ref`` plus normal
+    noise of ``arm_spread`` rad (uniform within limits when None); ``fixed`` joints set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
-    bx, by, byaw = akr.base_dofs[:3] if len(akr.base_dofs) == 3 else (akr.base_dofs[0], akr.base_dofs[1], None)
+    bx, by = akr.base_dofs[0], akr.base_dofs[1]
+    byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
 
     def seed(rng: np.random.Generator) -> np.ndarray:
         q = np.array(q_ref, dtype=float)
-        r = rng.uniform(*reach)
-        a = rng.uniform(-np.pi, np.pi)
-        q[bx] = target_xy[0] + r * np.cos(a)
-        q[by] = target_xy[1] + r * np.sin(a)
+        for _ in range(tries):
+            r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
+            xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
+            if free_xy is None or free_xy(xy):
+                break
+        q[bx], q[by] = xy
         if byaw is not None:
             q[byaw] = rng.uniform(-np.pi, np.pi)
-        q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
+        if arm_spread is None:
+            q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
+        else:
+            q[arm] = np.clip(q_ref[arm] + rng.normal(0.0, arm_spread, len(arm)), lo[arm], hi[arm])
         for i, v in fixed.items():
             q[i] = v
         return q
@@ -103,8 +129,8 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
         if deadline is not None and deadline.expired():
             break
         tries += 1
-        q, ok = solve_ik(akr, goal, seeder(rng), settings)
-        if not ok or akr.compiled.in_collision(q, collision_margin):
+        q, ok = solve_ik(akr, goal, seeder(rng), settings, collision_margin=collision_margin)
+        if not ok:
             continue
         if accept is not None and not accept(q):
             continue

@@ -44,15 +44,11 @@ def _frame_positions(model, data, q) -> np.ndarray:
 
 
 def colliding_pair(compiled, q) -> str | None:
-    """Names of the first colliding geometry pair at ``q``, or None if collision-free."""
-    gm, gd = compiled.geom_model, compiled.geom_data
-    if not pin.computeCollisions(compiled.model, compiled.data, gm, gd, q, True):
+    """Names of the first colliding pair at ``q`` (signed distance below zero), or None."""
+    if not compiled.in_collision(q, 0.0):
         return None
-    for k, res in enumerate(gd.collisionResults):
-        if res.isCollision():
-            pair = gm.collisionPairs[k]
-            return f"{gm.geometryObjects[pair.first].name} vs {gm.geometryObjects[pair.second].name}"
-    return "unknown pair"
+    pairs = compiled.colliding_pairs(q, 0.0)
+    return " vs ".join(pairs[0]) if pairs else "unknown pair"
 
 
 def dense_samples(compiled, waypoints: np.ndarray, resolution: float):
@@ -90,7 +86,7 @@ def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
         return Validation(False, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
 
     resolution = min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
-    has_chain = akr.chain is not None
+    has_chain = akr.chain_dim > 0
     worst_chain = 0.0
     samples = 0
     for t, q in dense_samples(compiled, W, resolution):

@@ -1,0 +1,198 @@
+"""From a symbolic action in a world to a motion problem in the A-Space.
+
+``pick-akr(o, grasp)``: the robot-only AKR drives the end effector to the grasp pose; the
+object is an obstacle except where the fingers close on it. ``place-akr(o, goal)``: the
+AKR extended with the held object (inverted at the grasped link) drives the object to
+its goal state under the chain constraint. ``apply_action`` advances the world to the
+end of a trajectory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from smmp.errors import SmmpError
+from smmp.kinematics import se3
+from smmp.kinematics.akr import GraspedObject, build_akr
+from smmp.motion import JointGoal, MotionProblem, PoseGoal, TaskGoal
+from smmp.world import Held, WorldState, footprint_obstacles, object_link_poses, static_geometry
+
+VERBS = ("pick-akr", "place-akr")
+GRASP_TOLERANCE = 0.01  # m, end effector at the grasp pose
+GRASP_ANGLE_TOLERANCE = 0.05  # rad
+BASE_WEIGHTS = (2.0, 2.0, 0.5)  # REFERENCE.md: key-configuration travel weights
+ARM_WEIGHTS = (5.0, 1.0, 1.0, 1.0, 1.0, 1.0)
+SEED_REACH = (0.3, 1.0)  # m: IK base seeds in this annulus around the target
+GRID_RESOLUTION = 0.15
+GRID_CLEARANCE = 0.05  # m added to the base's half width for the occupancy grid
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    verb: str
+    object: str
+    param: str  # grasp name (pick) or goal name (place)
+
+    def __str__(self) -> str:
+        return f"{self.verb}({self.object}, {self.param})"
+
+
+@dataclass
+class PlanningSettings:
+    safety_distance: float = 0.03
+    time_budget: float = 30.0  # per action, seconds
+    contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
+
+
+def parse_action(problem, verb: str, args) -> ActionSpec:
+    if verb not in VERBS:
+        raise SmmpError(f"{problem.scene_file}: action {verb!r}: supported actions are {', '.join(VERBS)}")
+    if len(args) != 2:
+        raise SmmpError(f"{problem.scene_file}: action {verb} {' '.join(args)}: expected 2 arguments (object, grasp|goal)")
+    obj = problem.object(args[0])
+    table = obj.grasps if verb == "pick-akr" else obj.goals
+    if args[1] not in table:
+        what = "grasp" if verb == "pick-akr" else "goal"
+        raise SmmpError(f"{problem.scene_file}: action {verb} {args[0]} {args[1]}: object {args[0]!r} has no {what} "
+                        f"{args[1]!r} (has: {', '.join(table) or 'none'})")
+    return ActionSpec(verb, args[0], args[1])
+
+
+def _ee_rigid_group(tree, ee_link: str) -> list[str]:
+    """The end-effector link and every link rigidly fixed to it (the gripper body)."""
+    group = [ee_link]
+    j = tree.parent_joint(ee_link)
+    while j is not None and j.type == "fixed":
+        group.append(j.parent)
+        j = tree.parent_joint(j.parent)
+    return group
+
+
+def _base_top(robot) -> float:
+    tops = [g.origin[2, 3] + _half_height(g.shape) for g in robot.tree.links[robot.tree.root].geometries]
+    return robot.base_height + (max(tops) if tops else 0.0)
+
+
+def _half_height(shape) -> float:
+    from smmp.world import _half_extents
+
+    return float(_half_extents(shape)[2])
+
+
+def base_grid(problem, static):
+    from smmp.basegrid import OccupancyGrid, blocked_predicate
+
+    robot = problem.robot
+    radius = min(robot.footprint) + GRID_CLEARANCE
+    pred = blocked_predicate(footprint_obstacles(static, _base_top(robot)), footprint=radius)
+    arena = problem.scene.arena
+    return OccupancyGrid.from_predicate((arena.x[0], arena.y[0]), (arena.x[1], arena.y[1]), pred, GRID_RESOLUTION)
+
+
+def _robot_values(akr, q) -> dict[str, float]:
+    names = akr.compiled.joint_names
+    idx = list(akr.base_dofs) + list(akr.arm_dofs)
+    return {names[i]: float(q[i]) for i in idx}
+
+
+@dataclass
+class ActionProblem:
+    """A motion problem plus what goal selection needs to know about it."""
+
+    spec: ActionSpec
+    problem: MotionProblem
+    target_xy: np.ndarray
+    fixed: dict[int, float]
+    weights: np.ndarray
+
+
+def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings: PlanningSettings,
+                         seed: int = 0) -> ActionProblem:
+    robot = problem.robot
+    obj = problem.object(spec.object)
+    if spec.verb == "pick-akr":
+        if world.held is not None:
+            raise SmmpError(f"{spec}: the gripper already holds {world.held.object!r}")
+        grasp = obj.grasps[spec.param]
+        static = static_geometry(problem, world)
+        statics_of_link = [n for n, _, _ in static if n.startswith(f"{spec.object}/{grasp.link}/")]
+        disabled = [(g, s) for g in _ee_rigid_group(robot.tree, robot.ee_link) for s in statics_of_link]
+        akr = build_akr(robot.tree, robot.ee_link, base=robot.base, static=static, disabled_pairs=disabled)
+        T_goal = object_link_poses(problem, world, spec.object)[grasp.link] @ grasp.pose
+        goal: TaskGoal = PoseGoal(robot.ee_link, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
+        target_xy = T_goal[:2, 3]
+        q_start = akr.named_q(world.robot)
+        fixed: dict[int, float] = {}
+    else:
+        held = world.held
+        if held is None or held.object != spec.object:
+            raise SmmpError(f"{spec}: the gripper must hold {spec.object!r} first (pick-akr)")
+        g = obj.goals[spec.param]
+        static = static_geometry(problem, world, exclude=(spec.object,))
+        attachment = GraspedObject(
+            tree=obj.tree, root_pose=world.object_poses[spec.object], joint_values=world.object_joints[spec.object],
+            grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
+        akr = build_akr(robot.tree, robot.ee_link, base=robot.base, obj=attachment, static=static)
+        q_start = akr.named_q({**world.robot, **world.object_joints[spec.object]})
+        akr = _exempt_resting_contacts(akr, q_start, settings.contact_margin, robot, attachment, static)
+        names = akr.compiled.joint_names
+        if g.kind == "joints":
+            goal = JointGoal(tuple(g.joints), tuple(g.joints.values()), g.tolerance)
+            fixed = {names.index(j): v for j, v in g.joints.items()}
+            target_xy = _grasped_at(problem, world, spec.object, held.link, g.joints)
+        else:
+            goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
+            fixed = {}
+            target_xy = g.pose[:2, 3]
+    weights = np.zeros(akr.compiled.nq)
+    weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
+    weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
+    mp = MotionProblem(action=str(spec), akr=akr, q_start=q_start, goal=goal,
+                       safety_distance=settings.safety_distance, time_budget=settings.time_budget,
+                       grid=base_grid(problem, static), seed=seed)
+    return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights)
+
+
+def _grasped_at(problem, world, name, link, joints) -> np.ndarray:
+    w = world.copy()
+    w.object_joints[name].update(joints)
+    return object_link_poses(problem, w, name)[link][:2, 3]
+
+
+def _exempt_resting_contacts(akr, q_start, margin, robot, attachment, static):
+    """Rebuild without pairs of object links and obstacles already within ``margin`` at the
+    start (a door in its frame, a drawer in its cabinet): the allowed-collision rule."""
+    from smmp.kinematics.collision import pair_distances
+
+    res = pair_distances(akr.compiled, q_start)
+    object_links = set(attachment.tree.links)
+    exempt = []
+    for k, d in enumerate(res.distance):
+        a, b = akr.compiled.pair_names[k]
+        if d < margin and ((a in object_links and b in akr.compiled.static_names) or
+                           (b in object_links and a in akr.compiled.static_names)):
+            exempt.append((a, b))
+    if not exempt:
+        return akr
+    return build_akr(robot.tree, robot.ee_link, base=robot.base, obj=attachment, static=static, disabled_pairs=exempt)
+
+
+def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndarray) -> WorldState:
+    """The world at the end of ``ap``'s trajectory, ending at ``q_final``."""
+    akr = ap.problem.akr
+    w = world.with_robot(_robot_values(akr, q_final))
+    spec = ap.spec
+    if spec.verb == "pick-akr":
+        grasp = problem.object(spec.object).grasps[spec.param]
+        T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
+        T_link = object_link_poses(problem, w, spec.object)[grasp.link]
+        w.held = Held(spec.object, spec.param, grasp.link, se3.inv(T_ee) @ T_link)
+    else:
+        obj = problem.object(spec.object)
+        w.object_joints[spec.object].update(akr.object_values(q_final))
+        if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
+            w.object_poses[spec.object] = akr.compiled.link_pose(q_final, obj.tree.root)
+        w.held = None
+    return w

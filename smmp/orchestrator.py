@@ -1,0 +1,162 @@
+"""Plans a problem: task plan, then for each action goal selection, motion, validation.
+
+The orchestrator only wires components (chosen by a :class:`~smmp.stack.Stack`); every
+algorithm lives behind a plugin interface. Sequential semantics: the first failing
+action ends the plan, and its reason is the plan's reason.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from smmp.actions import SEED_REACH, ActionSpec, PlanningSettings, apply_action, build_action_problem
+from smmp.errors import SmmpError
+from smmp.ik import base_seeder
+from smmp.kinematics.akr import build_akr
+from smmp.metrics import arm_effort, base_effort
+from smmp.motion import Deadline, Trajectory
+from smmp.refine import GoalRequest
+from smmp.validate import validate
+from smmp.world import WorldState, initial_world, static_geometry
+
+START_CLEARANCE = 0.05  # m: sampled starts keep this distance from everything
+START_TRIES = 2000
+
+
+@dataclass
+class StepRecord:
+    action: str
+    success: bool
+    failure_reason: str = ""
+    timings: dict = field(default_factory=dict)
+    base_effort_m: float = 0.0
+    arm_effort_rad: float = 0.0
+    trajectory: Trajectory | None = None
+    info: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {
+            "action": self.action, "success": self.success, "failure_reason": self.failure_reason,
+            "timings": {k: round(v, 6) for k, v in self.timings.items()},
+            "base_effort_m": self.base_effort_m, "arm_effort_rad": self.arm_effort_rad,
+            "info": self.info, "trajectory": self.trajectory.to_dict() if self.trajectory else None,
+        }
+
+
+@dataclass
+class PlanResult:
+    problem: str
+    method: str
+    seed: int
+    start: tuple[float, float, float]
+    success: bool = False
+    failure_reason: str = ""
+    planning_time_s: float = 0.0
+    base_effort_m: float = 0.0
+    arm_effort_rad: float = 0.0
+    actions: list[str] = field(default_factory=list)
+    task_plan: dict = field(default_factory=dict)
+    stack: dict = field(default_factory=dict)
+    steps: list[StepRecord] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return {
+            "problem": self.problem, "method": self.method, "seed": self.seed,
+            "start": list(self.start), "success": self.success, "failure_reason": self.failure_reason,
+            "planning_time_s": round(self.planning_time_s, 6), "base_effort_m": self.base_effort_m,
+            "arm_effort_rad": self.arm_effort_rad, "actions": self.actions, "task_plan": self.task_plan,
+            "stack": self.stack, "steps": [s.to_dict() for s in self.steps],
+        }
+
+
+def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float]:
+    """A collision-free start base pose from the problem's start region (arm at home)."""
+    robot = problem.robot
+    world = initial_world(problem, (0.0, 0.0, 0.0))
+    akr = build_akr(robot.tree, robot.ee_link, base=robot.base, static=static_geometry(problem, world))
+    for _ in range(START_TRIES):
+        pose = problem.start.sample(rng)
+        q = akr.named_q(world.with_robot(dict(zip(("base_x", "base_y", "base_yaw"), pose))).robot)
+        if not akr.compiled.in_collision(q, START_CLEARANCE):
+            return pose
+    raise SmmpError(f"{problem.scene_file}: start: no collision-free base pose found in {START_TRIES} samples")
+
+
+def _free(grid):
+    if grid is None:
+        return None
+    return lambda xy: bool(grid.is_free(np.asarray(xy)[None])[0])
+
+
+def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: WorldState, seed: int,
+                 settings: PlanningSettings, progress: Callable[[str], None] | None = None) -> list[StepRecord]:
+    refiner = stack.create(registry, "refiner")
+    initialiser = stack.create(registry, "initialiser")
+    backend = stack.create(registry, "motion_backend")
+    steps: list[StepRecord] = []
+    for i, spec in enumerate(actions):
+        t0 = time.perf_counter()
+        if progress:
+            progress(f"[{i + 1}/{len(actions)}] {spec}")
+        ap = build_action_problem(problem, world, spec, settings, seed=seed * 1000 + i)
+        mp = ap.problem
+        t1 = time.perf_counter()
+        rng = np.random.default_rng([seed, i])
+        seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, SEED_REACH, ap.fixed, free_xy=_free(mp.grid))
+        request = GoalRequest(mp, seeder, rng, ap.weights, Deadline(settings.time_budget))
+        mp.q_goal = refiner.select_goal(request)
+        t2 = time.perf_counter()
+        step = StepRecord(str(spec), False)
+        if mp.q_goal is None:
+            step.failure_reason = "no IK goal: no valid goal configuration found"
+            step.timings = {"build_s": t1 - t0, "refine_s": t2 - t1, "motion_s": 0.0, "validate_s": 0.0}
+            steps.append(step)
+            break
+        result = backend.solve(mp, initialiser)
+        t3 = time.perf_counter()
+        check = validate(mp, result.trajectory)
+        t4 = time.perf_counter()
+        step.timings = {"build_s": t1 - t0, "refine_s": t2 - t1, "motion_s": t3 - t2, "validate_s": t4 - t3}
+        step.trajectory = result.trajectory
+        step.info = {"backend": {"success": result.success, "reason": result.reason,
+                                 "iterations": result.iterations, **result.info},
+                     "validation": check.checks}
+        if result.trajectory is not None:
+            W = result.trajectory.waypoints
+            step.base_effort_m = base_effort(W, np.asarray(mp.akr.base_dofs[:2]))
+            step.arm_effort_rad = arm_effort(W, np.asarray(mp.akr.arm_dofs))
+        step.success = check.success
+        if not check.success:
+            step.failure_reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
+        steps.append(step)
+        if not step.success:
+            break
+        world = apply_action(problem, world, ap, result.trajectory.waypoints[-1])
+    return steps
+
+
+def plan_problem(problem, stack, registry, seed: int = 0, start=None, settings: PlanningSettings | None = None,
+                 actions: list[ActionSpec] | None = None, task_plan: dict | None = None,
+                 progress: Callable[[str], None] | None = None) -> PlanResult:
+    """Plan ``problem`` with ``stack``; ``start`` (x, y, yaw) defaults to a seeded sample."""
+    settings = settings or PlanningSettings()
+    rng = np.random.default_rng(seed)
+    start = tuple(float(v) for v in (start if start is not None else sample_start(problem, rng)))
+    t0 = time.perf_counter()
+    result = PlanResult(problem.name, stack.name, seed, start, stack=stack.to_dict(), task_plan=task_plan or {})
+    if actions is None:
+        raise SmmpError(f"{problem.scene_file}: no actions to plan")
+    result.actions = [str(a) for a in actions]
+    world = initial_world(problem, start)
+    result.steps = plan_actions(problem, stack, registry, actions, world, seed, settings, progress)
+    result.planning_time_s = time.perf_counter() - t0 + float((task_plan or {}).get("time_s", 0.0))
+    result.base_effort_m = float(sum(s.base_effort_m for s in result.steps))
+    result.arm_effort_rad = float(sum(s.arm_effort_rad for s in result.steps))
+    result.success = len(result.steps) == len(actions) and all(s.success for s in result.steps)
+    failed = [s for s in result.steps if not s.success]
+    result.failure_reason = f"{failed[0].action}: {failed[0].failure_reason}" if failed else ""
+    return result

@@ -1,0 +1,115 @@
+"""The world between actions: robot configuration, object states, what the gripper holds.
+
+Actions change the world (``pick-akr`` attaches an object, ``place-akr`` moves it and
+detaches it); everything a planner needs to see as an obstacle is derived from here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from smmp.errors import SmmpError
+from smmp.kinematics.fk import forward_kinematics
+from smmp.kinematics.tree import Box, Cylinder, Sphere, Capsule
+
+BASE_JOINTS_PLANAR = ("base_x", "base_y", "base_yaw")
+
+
+@dataclass(frozen=True)
+class Held:
+    """An object attached to the end effector: grasped ``link`` at ``attach`` (ee -> link)."""
+
+    object: str
+    grasp: str
+    link: str
+    attach: np.ndarray
+
+
+@dataclass
+class WorldState:
+    robot: dict[str, float]  # virtual base and arm joint values by name
+    object_joints: dict[str, dict[str, float]]
+    object_poses: dict[str, np.ndarray]  # world pose of each object's root link
+    held: Held | None = None
+
+    def copy(self) -> "WorldState":
+        return WorldState(dict(self.robot), {k: dict(v) for k, v in self.object_joints.items()},
+                          {k: v.copy() for k, v in self.object_poses.items()}, self.held)
+
+    def with_robot(self, values: dict[str, float]) -> "WorldState":
+        w = self.copy()
+        w.robot.update(values)
+        return w
+
+
+def initial_world(problem, base_pose: tuple[float, float, float]) -> WorldState:
+    robot = problem.robot
+    values = {"base_x": base_pose[0], "base_y": base_pose[1], "base_yaw": base_pose[2], **robot.home}
+    return WorldState(
+        robot=values,
+        object_joints={n: dict(o.joints) for n, o in problem.scene.objects.items()},
+        object_poses={n: o.pose.copy() for n, o in problem.scene.objects.items()},
+    )
+
+
+def object_link_poses(problem, world: WorldState, name: str) -> dict[str, np.ndarray]:
+    obj = problem.scene.objects[name]
+    return forward_kinematics(obj.tree, world.object_joints[name], world.object_poses[name])
+
+
+def static_geometry(problem, world: WorldState, exclude: tuple[str, ...] = ()) -> list[tuple]:
+    """Obstacles plus every object not in ``exclude``, as ``(name, shape, world pose)``.
+
+    Object geometries are named ``object/link/index`` so that pairs can be disabled by
+    object link (e.g. the gripper touching the handle it grasps).
+    """
+    out = [(o.name, o.shape, o.pose) for o in problem.scene.obstacles.values()]
+    for name, obj in problem.scene.objects.items():
+        if name in exclude:
+            continue
+        poses = object_link_poses(problem, world, name)
+        for link_name, link in obj.tree.links.items():
+            for i, g in enumerate(link.geometries):
+                out.append((f"{name}/{link_name}/{i}", g.shape, poses[link_name] @ g.origin))
+    return out
+
+
+def footprint_obstacles(static: list[tuple], max_height: float):
+    """2-D footprints (for the base occupancy grid) of shapes reaching below ``max_height``."""
+    from smmp.basegrid import Box2D, Disc2D
+
+    out = []
+    for _name, shape, pose in static:
+        R, p = pose[:3, :3], pose[:3, 3]
+        half = _half_extents(shape)
+        # world-axis half extents of the rotated box bounding the shape
+        aabb = np.abs(R) @ half
+        if p[2] - aabb[2] > max_height:
+            continue
+        if isinstance(shape, Box) and abs(R[2, 2]) > 1.0 - 1e-9:
+            yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+            out.append(Box2D((p[0], p[1]), (half[0], half[1]), yaw))
+        elif isinstance(shape, (Sphere,)) or (isinstance(shape, (Cylinder, Capsule)) and abs(R[2, 2]) > 1.0 - 1e-9):
+            out.append(Disc2D((p[0], p[1]), float(half[0])))
+        else:
+            out.append(Box2D((p[0], p[1]), (aabb[0], aabb[1]), 0.0))
+    return out
+
+
+def _half_extents(shape) -> np.ndarray:
+    if isinstance(shape, Box):
+        return np.asarray(shape.size, dtype=float) / 2
+    if isinstance(shape, Sphere):
+        return np.full(3, shape.radius)
+    if isinstance(shape, Cylinder):
+        return np.array([shape.radius, shape.radius, shape.length / 2])
+    if isinstance(shape, Capsule):
+        return np.array([shape.radius, shape.radius, shape.length / 2 + shape.radius])
+    raise SmmpError(f"shape {type(shape).__name__} has no footprint (meshes are not static obstacles)")
+
+
+def replace(world: WorldState, **changes) -> WorldState:
+    return dataclasses.replace(world.copy(), **changes)
