@@ -15,7 +15,7 @@ import numpy as np
 
 from smmp.errors import SmmpError
 from smmp.kinematics import se3
-from smmp.kinematics.akr import GraspedObject, build_akr
+from smmp.kinematics.akr import GraspedObject, build_robot_akr
 from smmp.motion import JointGoal, MotionProblem, PoseGoal, TaskGoal
 from smmp.world import Held, WorldState, footprint_obstacles, object_link_poses, static_geometry
 
@@ -119,7 +119,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
         static = static_geometry(problem, world)
         statics_of_link = [n for n, _, _ in static if n.startswith(f"{spec.object}/{grasp.link}/")]
         disabled = [(g, s) for g in _ee_rigid_group(robot.tree, robot.ee_link) for s in statics_of_link]
-        akr = build_akr(robot.tree, robot.ee_link, base=robot.base, static=static, disabled_pairs=disabled)
+        akr = build_robot_akr(robot, static=static, disabled_pairs=disabled)
         T_goal = object_link_poses(problem, world, spec.object)[grasp.link] @ grasp.pose
         goal: TaskGoal = PoseGoal(robot.ee_link, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
         target_xy = T_goal[:2, 3]
@@ -134,7 +134,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
         attachment = GraspedObject(
             tree=obj.tree, root_pose=world.object_poses[spec.object], joint_values=world.object_joints[spec.object],
             grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
-        akr = build_akr(robot.tree, robot.ee_link, base=robot.base, obj=attachment, static=static)
+        akr = build_robot_akr(robot, obj=attachment, static=static)
         q_start = akr.named_q({**world.robot, **world.object_joints[spec.object]})
         akr = _exempt_resting_contacts(akr, q_start, settings.contact_margin, robot, attachment, static)
         names = akr.compiled.joint_names
@@ -176,7 +176,7 @@ def _exempt_resting_contacts(akr, q_start, margin, robot, attachment, static):
             exempt.append((a, b))
     if not exempt:
         return akr
-    return build_akr(robot.tree, robot.ee_link, base=robot.base, obj=attachment, static=static, disabled_pairs=exempt)
+    return build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=exempt)
 
 
 def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndarray) -> WorldState:

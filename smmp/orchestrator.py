@@ -16,7 +16,7 @@ import numpy as np
 from smmp.actions import SEED_REACH, ActionSpec, PlanningSettings, apply_action, build_action_problem
 from smmp.errors import SmmpError
 from smmp.ik import base_seeder
-from smmp.kinematics.akr import build_akr
+from smmp.kinematics.akr import build_robot_akr
 from smmp.metrics import arm_effort, base_effort
 from smmp.motion import Deadline, Trajectory
 from smmp.refine import GoalRequest
@@ -77,7 +77,7 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
     """A collision-free start base pose from the problem's start region (arm at home)."""
     robot = problem.robot
     world = initial_world(problem, (0.0, 0.0, 0.0))
-    akr = build_akr(robot.tree, robot.ee_link, base=robot.base, static=static_geometry(problem, world))
+    akr = build_robot_akr(robot, static=static_geometry(problem, world))
     for _ in range(START_TRIES):
         pose = problem.start.sample(rng)
         q = akr.named_q(world.with_robot(dict(zip(("base_x", "base_y", "base_yaw"), pose))).robot)
