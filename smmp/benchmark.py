@@ -1,0 +1,202 @@
+"""Benchmark runs: problems x stacks x seeded trials, kept on disk trial by trial.
+
+Every finished trial is appended to ``trials.jsonl`` (one JSON object per line) and its
+full result (with trajectories) written under ``results/``; a re-run with the same output
+folder skips the trials already there, so an interrupted run loses nothing. Trials with
+the same seed start from the same sampled base pose whatever the stack, so methods are
+compared on identical starts.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable
+
+from smmp.errors import SmmpError
+
+TRIALS_FILE = "trials.jsonl"
+
+
+@dataclass(frozen=True)
+class Trial:
+    problem: str  # folder path
+    stack_name: str
+    seed: int
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return (Path(self.problem).name, self.stack_name, self.seed)
+
+
+def finished_keys(out_dir: Path) -> set[tuple[str, str, int]]:
+    path = out_dir / TRIALS_FILE
+    keys = set()
+    if path.exists():
+        for line in path.read_text().splitlines():
+            if not line.strip():
+                continue
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue  # a line cut short by an interruption: that trial runs again
+            keys.add((row["problem"], row["method"], int(row["seed"])))
+    return keys
+
+
+def load_rows(out_dir: Path) -> list[dict]:
+    path = out_dir / TRIALS_FILE
+    rows = []
+    if path.exists():
+        for line in path.read_text().splitlines():
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError:
+                continue
+    return rows
+
+
+def summary_row(result: dict) -> dict:
+    """The per-trial line of ``trials.jsonl``: everything but the trajectories."""
+    row = {k: v for k, v in result.items() if k != "steps"}
+    row["steps"] = [{k: v for k, v in s.items() if k != "trajectory"} for s in result["steps"]]
+    row["step_success"] = [s["success"] for s in result["steps"]]
+    return row
+
+
+def run_trial(trial: Trial, stack_spec: dict, time_budget: float | None) -> dict:
+    """Run one trial (in this or a worker process); returns the full result dict."""
+    from smmp.actions import PlanningSettings
+    from smmp.orchestrator import plan_problem
+    from smmp.problem import load_problem
+    from smmp.registry import default_registry
+    from smmp.stack import stack_from_dict
+    from smmp.tasks import actions_for
+
+    registry = default_registry()
+    stack = stack_from_dict(stack_spec["data"], registry, stack_spec["where"])
+    stack = type(stack)(trial.stack_name, stack.choices)
+    problem = load_problem(trial.problem)
+    settings = PlanningSettings()
+    if time_budget is not None:
+        settings.time_budget = time_budget
+    try:
+        actions, task_plan = actions_for(problem, stack, registry)
+        result = plan_problem(problem, stack, registry, seed=trial.seed, settings=settings,
+                              actions=actions, task_plan=task_plan).to_dict()
+    except SmmpError as exc:  # e.g. the task planner found no plan: a failed trial, not a crash
+        result = {"problem": problem.name, "method": trial.stack_name, "seed": trial.seed, "start": None,
+                  "success": False, "failure_reason": str(exc), "planning_time_s": 0.0,
+                  "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
+    result["method"] = trial.stack_name
+    return result
+
+
+def _store(out_dir: Path, result: dict) -> dict:
+    row = summary_row(result)
+    detail = out_dir / "results" / row["problem"] / row["method"] / f"seed-{row['seed']}.json"
+    detail.parent.mkdir(parents=True, exist_ok=True)
+    detail.write_text(json.dumps(result))
+    with open(out_dir / TRIALS_FILE, "a") as fh:
+        fh.write(json.dumps(row) + "\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+    return row
+
+
+def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Path, jobs: int = 1,
+                  time_budget: float | None = None, progress: Callable[[str], None] | None = None) -> list[dict]:
+    """Run the trials not yet in ``out_dir``; returns the rows of the newly finished ones."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    done = finished_keys(out_dir)
+    todo = [t for t in trials if t.key not in done]
+    total = len(todo)
+    rows: list[dict] = []
+    say = progress or (lambda m: None)
+    if len(done):
+        say(f"resuming: {len(done)} trials already in {out_dir / TRIALS_FILE}, {total} to run")
+    t0 = time.perf_counter()
+
+    def report(row):
+        rows.append(row)
+        n = len(rows)
+        eta = (time.perf_counter() - t0) / n * (total - n)
+        mark = "ok" if row["success"] else f"FAIL ({row['failure_reason'][:70]})"
+        say(f"[{n}/{total}] {row['problem']} {row['method']} seed {row['seed']}: "
+            f"{row['planning_time_s']:.2f} s {mark}  (eta {eta:.0f} s)")
+
+    if jobs <= 1:
+        for t in todo:
+            report(_store(out_dir, run_trial(t, stacks[t.stack_name], time_budget)))
+        return rows
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(run_trial, t, stacks[t.stack_name], time_budget): t for t in todo}
+        for fut in as_completed(futures):
+            t = futures[fut]
+            try:
+                result = fut.result()
+            except Exception as exc:  # a crashed worker: recorded as a failed trial
+                result = {"problem": Path(t.problem).name, "method": t.stack_name, "seed": t.seed, "start": None,
+                          "success": False, "failure_reason": f"crash: {type(exc).__name__}: {exc}",
+                          "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0,
+                          "actions": [], "steps": []}
+            report(_store(out_dir, result))
+    return rows
+
+
+def _median(xs):
+    return statistics.median(xs) if xs else float("nan")
+
+
+def _p90(xs):
+    if not xs:
+        return float("nan")
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
+
+
+def summarise(rows: list[dict]) -> list[dict]:
+    """One row per (problem, method): success rate and medians (efforts over successes)."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["problem"], r["method"]), []).append(r)
+    out = []
+    for (problem, method), rs in groups.items():
+        ok = [r for r in rs if r["success"]]
+        times = [r["planning_time_s"] for r in rs]
+        reasons: dict[str, int] = {}
+        for r in rs:
+            if not r["success"]:
+                key = r["failure_reason"].split(":")[1].strip() if ":" in r["failure_reason"] else r["failure_reason"]
+                key = key.split(" ")[0] if key else "unknown"
+                reasons[key] = reasons.get(key, 0) + 1
+        out.append({
+            "problem": problem, "method": method, "trials": len(rs), "successes": len(ok),
+            "success_rate": len(ok) / len(rs),
+            "time_median_s": _median(times), "time_p90_s": _p90(times),
+            "base_effort_median_m": _median([r["base_effort_m"] for r in ok]),
+            "arm_effort_median_rad": _median([r["arm_effort_rad"] for r in ok]),
+            "failures": ", ".join(f"{k} x{v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1])),
+        })
+    return sorted(out, key=lambda r: (r["problem"], r["method"]))
+
+
+def format_table(summary: list[dict]) -> str:
+    head = ("| problem | method | trials | success | time median (s) | time p90 (s) | base effort (m) "
+            "| arm effort (rad) | failures |\n|---|---|---|---|---|---|---|---|---|")
+    lines = [head]
+    for s in summary:
+        lines.append(f"| {s['problem']} | {s['method']} | {s['trials']} | {100 * s['success_rate']:.0f}% "
+                     f"| {s['time_median_s']:.2f} | {s['time_p90_s']:.2f} | {s['base_effort_median_m']:.2f} "
+                     f"| {s['arm_effort_median_rad']:.2f} | {s['failures']} |")
+    return "\n".join(lines)
+
+
+def stderr_progress(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)

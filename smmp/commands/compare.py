@@ -1,0 +1,116 @@
+"""``smmp compare``: the paper's comparison, and yours beside it.
+
+Runs every selected stack on every selected problem over seeded random starts, keeps each
+finished trial on disk (resumable), prints the table and writes CSV, Markdown and plots.
+"""
+
+from __future__ import annotations
+
+import csv
+import tomllib
+from pathlib import Path
+
+from smmp.errors import SmmpError
+
+DEFAULT_PROBLEMS = ("door_corridor", "kitchen_drawer")
+DEFAULT_TRIALS = 5
+
+
+def register(sub) -> None:
+    p = sub.add_parser("compare", help="benchmark methods/stacks on problems over seeded starts (table + plots)",
+                       description="Run methods and stack files on problem folders over seeded random starts; "
+                                   "every finished trial is kept in OUT/trials.jsonl and a re-run resumes. "
+                                   "Prints a table and writes OUT/summary.csv, OUT/summary.md and plots.")
+    p.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS),
+                   help="comma-separated problem folders or names under problems/ (default: %(default)s)")
+    p.add_argument("--methods", default=None,
+                   help="comma-separated method names (default: every registered method)")
+    p.add_argument("--stack", action="append", default=[], metavar="FILE",
+                   help="add a stack file as a method (repeatable); named after the file")
+    p.add_argument("--vary", action="append", default=[], metavar="KIND=A,B",
+                   help="one variant per component name for KIND, e.g. initialiser=stationary,interpolated,astar")
+    p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help="seeded starts per problem (default %(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="first seed (trial i uses seed + i)")
+    p.add_argument("--time-budget", type=float, default=None, help="seconds per action")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--out", default="results/compare", help="output folder (default %(default)s)")
+    p.set_defaults(func=run)
+
+
+def resolve_problem(name: str) -> str:
+    path = Path(name)
+    if path.exists():
+        return str(path)
+    candidate = Path("problems") / name
+    if candidate.exists():
+        return str(candidate)
+    raise SmmpError(f"--problems: no problem folder {name!r} (looked at {path} and {candidate})")
+
+
+def stack_specs(args, registry) -> dict[str, dict]:
+    from smmp.components import KINDS
+    from smmp.stack import stack_from_dict
+
+    specs: dict[str, dict] = {}
+    methods = args.methods.split(",") if args.methods else sorted(registry.methods)
+    base = []
+    for m in filter(None, (m.strip() for m in methods)):
+        registry.method(m, "--methods")
+        base.append((m, {"method": m}, f"method {m}"))
+    for f in args.stack:
+        path = Path(f)
+        try:
+            data = tomllib.loads(path.read_text())
+        except FileNotFoundError:
+            raise SmmpError(f"{path}: stack file not found") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise SmmpError(f"{path}: invalid TOML: {exc}") from None
+        base.append((path.stem, data, str(path)))
+    if not base:
+        raise SmmpError("no methods to compare: install a plugin providing methods, or pass --stack FILE")
+    for name, data, where in base:
+        variants = [(name, data)]
+        for v in args.vary:
+            kind, _, names = v.partition("=")
+            if kind not in KINDS or not names:
+                raise SmmpError(f"--vary {v!r}: expected KIND=NAME[,NAME...] with KIND one of {', '.join(KINDS)}")
+            variants = [(f"{n}[{kind}={c}]", {**d, kind: {"name": c}}) for n, d in variants
+                        for c in names.split(",")]
+        for vname, vdata in variants:
+            stack_from_dict(vdata, registry, where)  # reject bad names and values before running anything
+            specs[vname] = {"data": vdata, "where": where}
+    return specs
+
+
+def run(args) -> int:
+    from smmp.benchmark import (Trial, format_table, load_rows, run_benchmark, stderr_progress, summarise)
+    from smmp.plots import comparison_figure, cumulative_success_figure
+    from smmp.registry import default_registry
+
+    if args.trials < 1:
+        raise SmmpError(f"--trials: must be at least 1, got {args.trials}")
+    if args.jobs < 1:
+        raise SmmpError(f"--jobs: must be at least 1, got {args.jobs}")
+    registry = default_registry()
+    specs = stack_specs(args, registry)
+    problems = [resolve_problem(p.strip()) for p in args.problems.split(",") if p.strip()]
+    from smmp.problem import load_problem
+
+    for p in problems:
+        load_problem(p)  # fail fast on a bad folder
+    trials = [Trial(p, name, args.seed + i) for p in problems for name in specs for i in range(args.trials)]
+    out = Path(args.out)
+    run_benchmark(trials, specs, out, jobs=args.jobs, time_budget=args.time_budget, progress=stderr_progress)
+    wanted = {t.key for t in trials}
+    rows = [r for r in load_rows(out) if (r["problem"], r["method"], int(r["seed"])) in wanted]
+    summary = summarise(rows)
+    table = format_table(summary)
+    print(table)
+    (out / "summary.md").write_text(table + "\n")
+    with open(out / "summary.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(summary[0].keys()))
+        w.writeheader()
+        w.writerows(summary)
+    figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
+    print(f"results in {out}/ (trials.jsonl, summary.csv, summary.md, {', '.join(p.name for p in figs)})")
+    return 0

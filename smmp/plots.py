@@ -1,0 +1,83 @@
+"""Figures for benchmark results: success rates and effort/time distributions per method.
+
+Matplotlib with the Agg backend, saved as PNG (for a look) and PDF (for a paper).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def comparison_figure(rows: list[dict], out_base: Path) -> list[Path]:
+    """The paper's comparison figure: success rate, base effort, arm effort, planning time."""
+    plt = _plt()
+    problems = sorted({r["problem"] for r in rows})
+    methods = sorted({r["method"] for r in rows})
+    metrics = [("success", "success rate (%)"), ("base_effort_m", "base effort (m)"),
+               ("arm_effort_rad", "arm effort (rad)"), ("planning_time_s", "planning time (s)")]
+    fig, axes = plt.subplots(len(problems), 4, figsize=(15, 3.2 * len(problems)), squeeze=False)
+    for i, problem in enumerate(problems):
+        for j, (key, label) in enumerate(metrics):
+            ax = axes[i][j]
+            if key == "success":
+                rates = []
+                for m in methods:
+                    rs = [r for r in rows if r["problem"] == problem and r["method"] == m]
+                    rates.append(100.0 * sum(r["success"] for r in rs) / len(rs) if rs else 0.0)
+                ax.bar(range(len(methods)), rates, color="tab:blue")
+                ax.set_ylim(0, 100)
+            else:
+                data = [[r[key] for r in rows if r["problem"] == problem and r["method"] == m and
+                         (r["success"] or key == "planning_time_s")] for m in methods]
+                ax.boxplot([d if d else [float("nan")] for d in data], positions=range(len(methods)))
+            ax.set_xticks(range(len(methods)))
+            ax.set_xticklabels(methods, rotation=20, ha="right", fontsize=8)
+            ax.set_title(f"{problem}: {label}", fontsize=9)
+    fig.tight_layout()
+    paths = []
+    for ext in ("png", "pdf"):
+        p = out_base.with_suffix(f".{ext}")
+        fig.savefig(p, dpi=130)
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
+    """Cumulative success rate after each step of sequential tasks (one line per method)."""
+    plt = _plt()
+    problems = sorted({r["problem"] for r in rows})
+    fig, axes = plt.subplots(1, len(problems), figsize=(5 * len(problems), 3.2), squeeze=False)
+    for ax, problem in zip(axes[0], problems):
+        for method in sorted({r["method"] for r in rows if r["problem"] == problem}):
+            rs = [r for r in rows if r["problem"] == problem and r["method"] == method]
+            n_steps = max((len(r.get("actions", [])) for r in rs), default=0)
+            if n_steps == 0:
+                continue
+            rates = []
+            for k in range(n_steps):
+                ok = sum(1 for r in rs if len(r.get("step_success", [])) > k and all(r["step_success"][: k + 1]))
+                rates.append(100.0 * ok / len(rs))
+            ax.plot(range(1, n_steps + 1), rates, marker="o", label=method)
+        ax.set_ylim(0, 105)
+        ax.set_xlabel("step")
+        ax.set_ylabel("cumulative success (%)")
+        ax.set_title(problem, fontsize=9)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    paths = []
+    for ext in ("png", "pdf"):
+        p = out_base.with_suffix(f".{ext}")
+        fig.savefig(p, dpi=130)
+        paths.append(p)
+    plt.close(fig)
+    return paths
