@@ -1,0 +1,1 @@
+"""Built-in task planners for smmp: Unified Planning engines (Fast Downward, ENHSP)."""

@@ -1,0 +1,47 @@
+"""Registers smmp's task planners (entry point ``taskplan`` in group ``smmp``)."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+
+from smmp.components import Component, Param
+from smmp.hookspecs import hookimpl
+
+from smmp_taskplan.engine import GROUNDING
+
+_COMMON = (
+    Param("timeout", "float", 60.0, "time limit per call in seconds (parsing to search)"),
+    Param("grounding", "str", "auto",
+          "auto: ground in UP first when the problem has disjunctions or equalities; up: always; engine: never",
+          choices=GROUNDING),
+    Param("validate", "bool", True, "check the plan with UP's sequential plan validator"),
+)
+
+
+def enhsp_available() -> bool:
+    """ENHSP needs the up-enhsp package and a Java (17+) runtime."""
+    return importlib.util.find_spec("up_enhsp") is not None and shutil.which("java") is not None
+
+
+@hookimpl
+def smmp_task_planners() -> list:
+    from smmp_taskplan import planners
+
+    out = [Component(
+        kind="task_planner", name="fast-downward", factory=planners.fast_downward,
+        summary="Fast Downward through Unified Planning (default: lama-first)",
+        params=(
+            Param("alias", "str", "lama-first", "Fast Downward alias, e.g. lama-first, seq-opt-lmcut"),
+            Param("search_config", "str", "",
+                  "Fast Downward search string, e.g. 'lazy_greedy([ff()], preferred=[ff()])'; overrides alias"),
+        ) + _COMMON,
+    )]
+    if enhsp_available():
+        out.append(Component(
+            kind="task_planner", name="enhsp", factory=planners.enhsp,
+            summary="ENHSP through Unified Planning (needs Java 17+)",
+            params=(Param("options", "str", "", "extra ENHSP command-line options, e.g. '-h hadd -s gbfs'"),)
+            + _COMMON,
+        ))
+    return out

@@ -1,0 +1,125 @@
+"""Task planning as plain data: what a task planner returns and what it must provide.
+
+A task planner component (kind ``task_planner``) is any object with
+``solve(domain_path, problem_path, timeout=None) -> TaskPlanResult``. The core only sees
+this module's types; which engine runs (Fast Downward, ENHSP, ...) is a plugin's business.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+from smmp.errors import SmmpError
+
+SOLVED = "solved"
+UNSOLVABLE = "unsolvable"
+TIMEOUT = "timeout"
+ERROR = "error"
+#: Every status a :class:`TaskPlanResult` may carry.
+STATUSES = (SOLVED, UNSOLVABLE, TIMEOUT, ERROR)
+
+#: One symbolic action: its name and its arguments, e.g. ``("pick-akr", ("robot", "door", "handle", "closed"))``.
+Action = tuple[str, tuple[str, ...]]
+
+
+@dataclass(frozen=True)
+class TaskPlanResult:
+    """The outcome of one task-planning call.
+
+    ``search_time``, ``expanded`` and ``generated`` are what the engine itself reported
+    (``None`` where it reports nothing); ``total_time`` is the wall time of the whole call
+    (parsing, grounding, translation, search, validation). ``valid`` is the verdict of a plan
+    validator on the returned plan (``None`` when there is no plan or no validation ran).
+    """
+
+    status: str
+    actions: tuple[Action, ...] = ()
+    engine: str = ""
+    search_time: float | None = None
+    total_time: float = 0.0
+    expanded: int | None = None
+    generated: int | None = None
+    evaluated: int | None = None
+    valid: bool | None = None
+    message: str = ""
+    notes: tuple[str, ...] = ()
+    log: str = field(default="", repr=False)
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+        object.__setattr__(self, "actions", tuple((str(n), tuple(map(str, p))) for n, p in self.actions))
+        object.__setattr__(self, "notes", tuple(self.notes))
+
+    @property
+    def solved(self) -> bool:
+        return self.status == SOLVED
+
+    @property
+    def plan_length(self) -> int:
+        """Number of actions in the plan (0 when there is none)."""
+        return len(self.actions)
+
+    def plan_lines(self) -> list[str]:
+        """The plan as ``name(arg, ...)`` lines."""
+        return [f"{name}({', '.join(params)})" for name, params in self.actions]
+
+    def to_dict(self, with_log: bool = False) -> dict[str, Any]:
+        out = dataclasses.asdict(self)
+        out["actions"] = [{"name": n, "params": list(p)} for n, p in self.actions]
+        out["notes"] = list(self.notes)
+        out["plan_length"] = self.plan_length
+        if not with_log:
+            out.pop("log")
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "TaskPlanResult":
+        kw = {f.name: data[f.name] for f in dataclasses.fields(cls) if f.name in data}
+        kw["actions"] = tuple((a["name"], tuple(a["params"])) for a in data.get("actions", ()))
+        kw["notes"] = tuple(data.get("notes", ()))
+        return cls(**kw)
+
+
+@runtime_checkable
+class TaskPlanner(Protocol):
+    """What the core expects from a ``task_planner`` component."""
+
+    name: str
+
+    def solve(self, domain_path: str | Path, problem_path: str | Path,
+              timeout: float | None = None) -> TaskPlanResult:
+        """Plan for the PDDL problem; raise :class:`SmmpError` for malformed input."""
+        ...
+
+
+def create_task_planner(name: str = "fast-downward", params: dict | None = None,
+                        where: str = "") -> TaskPlanner:
+    """Instantiate the registered task planner ``name`` with validated parameters."""
+    from smmp.components import Choice
+    from smmp.registry import default_registry
+
+    planner = default_registry().create("task_planner", Choice(name, params or {}), where)
+    if not isinstance(planner, TaskPlanner):
+        raise SmmpError(f"task_planner {name!r}: component does not provide solve(domain, problem, timeout)")
+    return planner
+
+
+def domains_dir() -> Path:
+    """The directory holding smmp's PDDL domains (``domains/`` next to the package)."""
+    here = Path(__file__).resolve().parent.parent / "domains"
+    if not here.is_dir():
+        raise SmmpError(f"{here}: PDDL domain directory not found (is smmp installed from a source checkout?)")
+    return here
+
+
+def domain_path(name: str) -> Path:
+    """Path of a bundled domain by name, e.g. ``akr``, ``separated``, ``rearrange-akr``."""
+    path = domains_dir() / f"{name}.pddl"
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in domains_dir().glob("*.pddl")))
+        raise SmmpError(f"domain {name!r}: no such bundled domain; known: {known}")
+    return path

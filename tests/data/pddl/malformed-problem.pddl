@@ -1,0 +1,5 @@
+(define (problem malformed)
+  (:domain rearrange-akr)
+  (:objects robot - akr obj1 - block table0 table1 - table)
+  (:init (hand-empty robot) (on obj1 table1) (clear table0))
+  (:goal (and (on obj1 table0)))

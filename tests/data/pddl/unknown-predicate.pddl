@@ -1,0 +1,7 @@
+(define (problem unknown-predicate)
+  (:domain rearrange-akr)
+  (:objects robot - akr obj1 - block table0 table1 - table)
+  (:init (hand-empty robot)
+         (stands-on obj1 table1)
+         (clear table0))
+  (:goal (and (on obj1 table0))))
