@@ -74,7 +74,7 @@ def arm_ik(robot, base, target, seed, tries=40):
 
 # -- loading --------------------------------------------------------------------------------
 
-def test_both_problems_load_with_robot_objects_goals_and_pinned_actions(door, drawer):
+def test_both_problems_load_with_robot_objects_goals_and_a_pddl_task(door, drawer):
     for p, obj, joint, goal in ((door, "door", "hinge", 1.5), (drawer, "drawer", "slide", 0.6)):
         assert p.robot.name == "mobile_ur5e"
         o = p.object(obj)
@@ -83,8 +83,8 @@ def test_both_problems_load_with_robot_objects_goals_and_pinned_actions(door, dr
         assert o.joints == {joint: 0.0}
         assert set(o.regions) == {"reach", "final"} and o.regions["final"].goal == "opened"
         assert o.grasps["handle"].link == "handle"
-        assert p.actions == [Action("pick-akr", (obj, "handle")), Action("place-akr", (obj, "opened"))]
-        assert p.pddl is None or p.pddl.name == "problem.pddl"
+        assert p.actions is None  # planned from the PDDL problem
+        assert p.pddl is not None and p.pddl.name == "problem.pddl"
     with pytest.raises(SmmpError, match="no object 'cup'"):
         door.object("cup")
 
