@@ -1,7 +1,10 @@
 """The CLI through its real entry point: help, and one-line errors with status 2."""
 
-from .conftest import run_cli
+import pytest
+
 from smmp.cli import COMMANDS
+
+from .conftest import run_cli
 
 
 def test_help_describes_every_command():
@@ -11,11 +14,33 @@ def test_help_describes_every_command():
         assert name.replace("_", "-") in out
 
 
-def test_stack_error_is_one_line_exit_2(tmp_path):
-    if "plan" not in COMMANDS:
-        return
+@pytest.mark.parametrize("name", COMMANDS)
+def test_every_command_has_its_own_help(name):
+    status, out, _ = run_cli(name.replace("_", "-"), "--help")
+    assert status == 0 and "usage: smmp" in out
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (("plan", "problems/no_such_problem"), "no_such_problem"),
+    (("plan", "problems/door_corridor", "--method", "nope"), "--method: unknown method 'nope'"),
+    (("plan", "problems/door_corridor", "--start", "1,2"), "--start: expected X,Y,YAW"),
+    (("plan", "problems/door_corridor", "--stack", "tests/data/missing.toml"), "stack file not found"),
+    (("plan", "problems/door_corridor", "--time-budget", "-1"), "--time-budget: must be positive"),
+    (("compare", "--problems", "nowhere"), "--problems: no problem folder 'nowhere'"),
+    (("compare", "--vary", "speed=fast"), "--vary 'speed=fast'"),
+    (("compare", "--trials", "0"), "--trials: must be at least 1"),
+    (("compare", "--methods", "nope"), "--methods: unknown method 'nope'"),
+])
+def test_user_errors_are_one_line_with_status_2(argv, fragment):
+    status, out, err = run_cli(*argv)
+    assert status == 2, (out, err)
+    assert fragment in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_bad_stack_file_names_file_and_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[motion_backend\n")
-    status, out, err = run_cli("plan", "problems/door_corridor", "--stack", str(bad))
+    status, _, err = run_cli("plan", "problems/door_corridor", "--stack", str(bad))
     assert status == 2
-    assert err.count("\n") == 1 and "invalid TOML" in err and "Traceback" not in err
+    assert str(bad) in err and "invalid TOML" in err and err.count("\n") == 1
