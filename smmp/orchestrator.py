@@ -17,13 +17,14 @@ from smmp.actions import SEED_REACH, ActionSpec, PlanningSettings, apply_action,
 from smmp.errors import SmmpError
 from smmp.ik import base_seeder
 from smmp.kinematics.akr import build_robot_akr
+from smmp.kinematics.collision import close_pairs
 from smmp.metrics import arm_effort, base_effort
 from smmp.motion import Deadline, Trajectory
 from smmp.refine import GoalRequest
 from smmp.validate import validate
 from smmp.world import WorldState, initial_world, static_geometry
 
-START_CLEARANCE = 0.05  # m: sampled starts keep this distance from everything
+START_CLEARANCE = 0.05  # m: sampled starts keep this distance from every obstacle
 START_TRIES = 2000
 
 
@@ -73,6 +74,13 @@ class PlanResult:
         }
 
 
+def _clear_of_obstacles(compiled, q, margin: float) -> bool:
+    """No robot link within ``margin`` of a static obstacle (self pairs are not asked)."""
+    res = close_pairs(compiled, q, margin)
+    statics = set(compiled.static_names)
+    return not any(a in statics or b in statics for a, b in (compiled.pair_names[k] for k in res.pair_ids))
+
+
 def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float]:
     """A collision-free start base pose from the problem's start region (arm at home)."""
     robot = problem.robot
@@ -81,7 +89,7 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
     for _ in range(START_TRIES):
         pose = problem.start.sample(rng)
         q = akr.named_q(world.with_robot(dict(zip(("base_x", "base_y", "base_yaw"), pose))).robot)
-        if not akr.compiled.in_collision(q, START_CLEARANCE):
+        if not akr.compiled.in_collision(q, 0.0) and _clear_of_obstacles(akr.compiled, q, START_CLEARANCE):
             return pose
     raise SmmpError(f"{problem.scene_file}: start: no collision-free base pose found in {START_TRIES} samples")
 
