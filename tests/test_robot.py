@@ -148,3 +148,23 @@ def test_robot_by_name_builds_fresh_models_and_lists_the_allowed_names():
         robot_by_name("pr2", where="x.toml: robot")
     msg = str(info.value)
     assert msg == "x.toml: robot: unknown robot 'pr2'; allowed: mobile_ur5e, aerial_manipulator"
+
+
+def test_self_collision_exempt_pairs_never_collide():
+    """The exempt pairs are kept apart by the kinematics: positive distance everywhere."""
+    import numpy as np
+
+    from smmp.kinematics.akr import build_akr
+    from smmp.kinematics.collision import pair_distances
+
+    robot = mobile_ur5e()
+    akr = build_akr(robot.tree, robot.ee_link)  # every pair checked
+    c = akr.compiled
+    exempt = {frozenset(p) for p in robot.self_collision_exempt}
+    ids = [k for k, names in enumerate(c.pair_names) if frozenset(names) in exempt]
+    assert {frozenset(c.pair_names[k]) for k in ids} == exempt
+    rng = np.random.default_rng(7)
+    for _ in range(500):
+        q = np.zeros(c.nq)
+        q[akr.arm_dofs] = rng.uniform(-np.pi, np.pi, len(akr.arm_dofs))
+        assert pair_distances(c, q, ids).distance.min() > 0.005

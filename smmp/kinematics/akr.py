@@ -298,7 +298,8 @@ def build_robot_akr(robot, obj: GraspedObject | None = None, static: Iterable[St
                     disabled_pairs: Iterable[Sequence[str]] = (), self_collision: bool = True) -> AKR:
     """:func:`build_akr` for a robot model with ``tree``, ``ee_link``, ``base``, ``base_height``,
     ``base_limits`` and ``velocity`` (duck-typed: ``smmp.robot.RobotModel``)."""
+    disabled = [*disabled_pairs, *getattr(robot, "self_collision_exempt", ())]
     return build_akr(robot.tree, robot.ee_link, base=robot.base, obj=obj, static=static,
-                     disabled_pairs=disabled_pairs, base_height=robot.base_height,
+                     disabled_pairs=disabled, base_height=robot.base_height,
                      base_limits=getattr(robot, "base_limits", None), base_velocity=getattr(robot, "velocity", None),
                      self_collision=self_collision)
