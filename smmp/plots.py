@@ -17,6 +17,15 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, out_base: Path) -> list[Path]:
+    fig.tight_layout()
+    paths = [out_base.with_suffix(f".{ext}") for ext in ("png", "pdf")]
+    for p in paths:
+        fig.savefig(p, dpi=130)
+    plt.close(fig)
+    return paths
+
+
 def comparison_figure(rows: list[dict], out_base: Path) -> list[Path]:
     """The paper's comparison figure: success rate, base effort, arm effort, planning time."""
     plt = _plt()
@@ -42,14 +51,7 @@ def comparison_figure(rows: list[dict], out_base: Path) -> list[Path]:
             ax.set_xticks(range(len(methods)))
             ax.set_xticklabels(methods, rotation=20, ha="right", fontsize=8)
             ax.set_title(f"{problem}: {label}", fontsize=9)
-    fig.tight_layout()
-    paths = []
-    for ext in ("png", "pdf"):
-        p = out_base.with_suffix(f".{ext}")
-        fig.savefig(p, dpi=130)
-        paths.append(p)
-    plt.close(fig)
-    return paths
+    return _save(plt, fig, out_base)
 
 
 def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
@@ -73,11 +75,4 @@ def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
         ax.set_ylabel("cumulative success (%)")
         ax.set_title(problem, fontsize=9)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    paths = []
-    for ext in ("png", "pdf"):
-        p = out_base.with_suffix(f".{ext}")
-        fig.savefig(p, dpi=130)
-        paths.append(p)
-    plt.close(fig)
-    return paths
+    return _save(plt, fig, out_base)

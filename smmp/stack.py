@@ -57,17 +57,21 @@ def method_stack(registry: Registry, method_name: str) -> Stack:
     return resolve(registry, method.name, method.choices, f"method {method.name!r}")
 
 
-def load_stack_file(path: str | Path, registry: Registry) -> Stack:
+def read_stack_toml(path: str | Path) -> dict[str, Any]:
+    """The raw table of a stack file (checked later by :func:`stack_from_dict`)."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except FileNotFoundError:
         raise SmmpError(f"{path}: stack file not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise SmmpError(f"{path}: invalid TOML: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SmmpError(f"{path}: cannot read stack file: {exc}") from None
-    return stack_from_dict(data, registry, str(path))
+
+
+def load_stack_file(path: str | Path, registry: Registry) -> Stack:
+    return stack_from_dict(read_stack_toml(path), registry, str(path))
 
 
 def stack_from_dict(data: Mapping[str, Any], registry: Registry, where: str) -> Stack:

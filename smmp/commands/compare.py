@@ -7,7 +7,6 @@ finished trial on disk (resumable), prints the table and writes CSV, Markdown an
 from __future__ import annotations
 
 import csv
-import tomllib
 from pathlib import Path
 
 from smmp.errors import SmmpError
@@ -49,7 +48,7 @@ def resolve_problem(name: str) -> str:
 
 def stack_specs(args, registry) -> dict[str, dict]:
     from smmp.components import KINDS
-    from smmp.stack import stack_from_dict
+    from smmp.stack import read_stack_toml, stack_from_dict
 
     specs: dict[str, dict] = {}
     methods = args.methods.split(",") if args.methods else sorted(registry.methods)
@@ -59,13 +58,7 @@ def stack_specs(args, registry) -> dict[str, dict]:
         base.append((m, {"method": m}, f"method {m}"))
     for f in args.stack:
         path = Path(f)
-        try:
-            data = tomllib.loads(path.read_text())
-        except FileNotFoundError:
-            raise SmmpError(f"{path}: stack file not found") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise SmmpError(f"{path}: invalid TOML: {exc}") from None
-        base.append((path.stem, data, str(path)))
+        base.append((path.stem, read_stack_toml(path), str(path)))
     if not base:
         raise SmmpError("no methods to compare: install a plugin providing methods, or pass --stack FILE")
     for name, data, where in base:
