@@ -1,0 +1,170 @@
+"""Replay a plan result from above: a figure of the whole plan and an HTML animation.
+
+Frames are recomputed from the result file alone (joint names + waypoints per step) and
+the problem folder, so any method's result can be shown. The view is the floor plane:
+shape footprints are the convex hulls of their bounding boxes projected on it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from smmp.errors import SmmpError
+from smmp.kinematics.fk import forward_kinematics
+from smmp.kinematics.se3 import inv
+from smmp.world import _half_extents, initial_world, object_link_poses
+
+_CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+
+
+def footprint(shape, pose: np.ndarray) -> np.ndarray:
+    """(k, 2) polygon: the floor projection of the shape's bounding box."""
+    pts = (pose[:3, :3] @ (_CORNERS * _half_extents(shape)).T).T + pose[:3, 3]
+    xy = pts[:, :2]
+    return xy[ConvexHull(xy).vertices]
+
+
+@dataclass
+class Frame:
+    step: int
+    action: str
+    base: np.ndarray  # (x, y, yaw)
+    robot: list[np.ndarray]  # polygons of robot link shapes
+    objects: list[np.ndarray]  # polygons of object link shapes
+
+
+def load_result(path: str | Path) -> dict:
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise SmmpError(f"{path}: result file not found") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise SmmpError(f"{path}: not a JSON result file: {exc}") from None
+    for key in ("problem", "start", "steps"):
+        if key not in data:
+            raise SmmpError(f"{path}: not an smmp plan result (no {key!r})")
+    return data
+
+
+def _shapes(tree, poses):
+    return [footprint(g.shape, poses[name] @ g.origin) for name, link in tree.links.items() for g in link.geometries]
+
+
+def frames(problem, result: dict) -> list[Frame]:
+    robot = problem.robot
+    world = initial_world(problem, tuple(result["start"]))
+    held = None  # (object, grasped link, ee -> link)
+    out = []
+    for i, step in enumerate(result["steps"]):
+        traj = step.get("trajectory")
+        if not traj:
+            continue
+        names = traj["joint_names"]
+        for q in np.asarray(traj["waypoints"], dtype=float):
+            values = dict(zip(names, q))
+            base = {k: values[k] for k in robot.base_joints if k in values}
+            arm = {k: values[k] for k in robot.arm_joints}
+            rposes = forward_kinematics(robot.tree, arm, robot.base_pose(base))
+            for name, obj in problem.scene.objects.items():
+                world.object_joints[name].update({j: values[j] for j in obj.joints if j in values})
+            if held is not None and problem.object(held[0]).root != "fixed":
+                obj = problem.object(held[0])
+                rel = forward_kinematics(obj.tree, world.object_joints[held[0]])  # root at identity
+                world.object_poses[held[0]] = rposes[robot.ee_link] @ held[2] @ inv(rel[held[1]])
+            objects = []
+            for name, obj in problem.scene.objects.items():
+                objects += _shapes(obj.tree, object_link_poses(problem, world, name))
+            out.append(Frame(i, step["action"], np.array([base.get("base_x", 0), base.get("base_y", 0),
+                                                         base.get("base_yaw", 0)]), _shapes(robot.tree, rposes), objects))
+        if step["action"].startswith("pick-akr") and step["success"]:
+            obj_name = step["action"][len("pick-akr("):].split(",")[0].strip()
+            grasp = step["action"].split(",")[1].strip(" )")
+            link = problem.object(obj_name).grasps[grasp].link
+            T_link = object_link_poses(problem, world, obj_name)[link]
+            held = (obj_name, link, inv(rposes[robot.ee_link]) @ T_link)
+        elif step["action"].startswith("place-akr"):
+            held = None
+    return out
+
+
+def static_polygons(problem) -> list[tuple[str, np.ndarray]]:
+    return [(o.name, footprint(o.shape, o.pose)) for o in problem.scene.obstacles.values()]
+
+
+def figure(problem, result: dict, out_base: Path, every: int = 4) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon
+
+    fr = frames(problem, result)
+    fig, ax = plt.subplots(figsize=(8, 7))
+    for _, poly in static_polygons(problem):
+        ax.add_patch(Polygon(poly, closed=True, color="0.55"))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, f in enumerate(fr):
+        c = colors[f.step % len(colors)]
+        if k % every == 0 or k == len(fr) - 1:
+            for poly in f.objects:
+                ax.add_patch(Polygon(poly, closed=True, fill=False, ec="tab:brown", lw=0.6, alpha=0.6))
+            for poly in f.robot:
+                ax.add_patch(Polygon(poly, closed=True, fill=False, ec=c, lw=0.6, alpha=0.7))
+    for step in sorted({f.step for f in fr}):
+        pts = np.array([f.base[:2] for f in fr if f.step == step])
+        ax.plot(pts[:, 0], pts[:, 1], "-", color=colors[step % len(colors)], lw=2,
+                label=[f.action for f in fr if f.step == step][0])
+    arena = problem.scene.arena
+    ax.set_xlim(*arena.x)
+    ax.set_ylim(*arena.y)
+    ax.set_aspect("equal")
+    status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
+    ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    paths = [out_base.with_suffix(".png"), out_base.with_suffix(".pdf")]
+    for p in paths:
+        fig.savefig(p, dpi=130)
+    plt.close(fig)
+    return paths
+
+
+def html(problem, result: dict, path: Path) -> Path:
+    """A self-contained page replaying the plan from above (slider and play button)."""
+    fr = frames(problem, result)
+    data = {
+        "arena": [list(problem.scene.arena.x), list(problem.scene.arena.y)],
+        "static": [p.round(4).tolist() for _, p in static_polygons(problem)],
+        "frames": [{"a": f.action, "r": [p.round(4).tolist() for p in f.robot],
+                    "o": [p.round(4).tolist() for p in f.objects]} for f in fr],
+        "title": f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: "
+                 + ("success" if result["success"] else "failed: " + result["failure_reason"]),
+    }
+    path.write_text(_PAGE.replace("__DATA__", json.dumps(data)))
+    return path
+
+
+_PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>smmp replay</title>
+<style>body{font-family:sans-serif;margin:1em}svg{border:1px solid #ccc;background:#fafafa}</style></head>
+<body><div id="t"></div><svg id="v" width="720" height="640"></svg><br>
+<button id="p">play</button> <input id="s" type="range" min="0" value="0" style="width:560px"> <span id="a"></span>
+<script>
+const D=__DATA__;const v=document.getElementById('v'),s=document.getElementById('s');
+document.getElementById('t').textContent=D.title;s.max=D.frames.length-1;
+const [X,Y]=D.arena,W=720,H=640,k=Math.min(W/(X[1]-X[0]),H/(Y[1]-Y[0]));
+const pt=p=>((p[0]-X[0])*k).toFixed(1)+','+(H-(p[1]-Y[0])*k).toFixed(1);
+const poly=(ps,st)=>'<polygon points="'+ps.map(pt).join(' ')+'" style="'+st+'"/>';
+const bg=D.static.map(p=>poly(p,'fill:#999')).join('');
+function draw(i){const f=D.frames[i];v.innerHTML=bg+f.o.map(p=>poly(p,'fill:#c96;fill-opacity:.5;stroke:#850'))
+.join('')+f.r.map(p=>poly(p,'fill:#48c;fill-opacity:.4;stroke:#124')).join('');
+document.getElementById('a').textContent=f.a+'  ('+(+i+1)+'/'+D.frames.length+')';}
+s.oninput=()=>draw(s.value);let timer=null;document.getElementById('p').onclick=()=>{if(timer){clearInterval(timer);timer=null;return;}
+timer=setInterval(()=>{s.value=(+s.value+1)%D.frames.length;draw(s.value);},80);};draw(0);
+</script></body></html>
+"""
