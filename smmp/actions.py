@@ -151,8 +151,19 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
     mp = MotionProblem(action=str(spec), akr=akr, q_start=q_start, goal=goal,
                        safety_distance=settings.safety_distance, time_budget=settings.time_budget,
-                       grid=base_grid(problem, static), seed=seed)
+                       grid=base_grid(problem, static), seed=seed, base_region=base_region(obj, spec))
     return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights)
+
+
+def base_region(obj, spec: ActionSpec):
+    """The baselines' base-pose region of an action (docs/problem-format.md): ``reach`` for
+    pick-akr; for place-akr the region whose ``goal`` is the action's goal, else ``final``."""
+    if spec.verb == "pick-akr":
+        return obj.regions.get("reach")
+    for r in obj.regions.values():
+        if r.goal == spec.param:
+            return r
+    return obj.regions.get("final")
 
 
 def _grasped_at(problem, world, name, link, joints) -> np.ndarray:

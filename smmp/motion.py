@@ -54,6 +54,10 @@ class MotionProblem:
     time_budget: float = 30.0
     grid: Any = None  # smmp.basegrid occupancy grid of the inflated base footprint
     seed: int = 0
+    # base-pose region the baselines (BL1/BL2) sample this action's base goal from: the
+    # object's ``reach`` region for pick-akr, its ``final`` region (or the one serving the
+    # goal) for place-akr; None when the problem folder gives none (smmp.problem.Region)
+    base_region: Any = None
 
     @property
     def joint_names(self) -> list[str]:

@@ -1,0 +1,274 @@
+"""The ``bl1`` and ``bl2`` motion backends: base first, then the arm (paper, "Comparisons
+with Baselines"; REFERENCE.md, "Baselines as they implemented them").
+
+Both plan the mobile base and the manipulator separately, never in the joint A-Space:
+
+* **reach** (``pick-akr``): A* on the base occupancy grid from the current base pose to the
+  base goal the ``region`` refiner sampled from the ``reach`` region, smoothed by
+  trajectory optimisation of the base alone (the arm fixed at its current pose, robot
+  links vs the static scene); then the arm alone, base fixed, from its current pose to the
+  IK solution at the handle (trajectory optimisation of the arm joints, all collision
+  pairs).
+* **open** (``place-akr`` with a joint goal, the handle held): the base path from the
+  current base pose to the base goal sampled from the ``final`` region (A* + smoothing,
+  base links vs the static scene, the arm's pose left to IK); then walk its waypoints,
+  advancing the object joint and solving the arm IK to the handle at each (base and
+  object joint fixed, ``ik_attempts`` attempts: the previous arm pose first, then random
+  seeds; the nearest acceptable solution wins). The walk ends at the last waypoint or
+  once the object joint is within ``stop_fraction`` of the goal's tolerance.
+
+  - **BL1** advances the object joint by a fixed ``(target - start) / steps`` and accepts
+    an arm pose that is clear of the environment (static obstacles and itself); it does
+    not model collisions between the robot and the object it manipulates.
+  - **BL2** advances by ``(target - current) / remaining``, requires the arm pose to be
+    clear of everything including the manipulated object, and when no such pose holds
+    the handle, nudges the object joint in tenths of the step (``nudges`` times at most,
+    ``nudge_attempts`` IK attempts each).
+
+  When no acceptable arm pose exists the walk stops there and the backend reports
+  ``no-ik`` with the partial trajectory (the end effector cannot stay on the handle).
+
+The trajectory is expressed in the action's AKR (base, arm and object joints, in AKR
+order) so the strict validator judges it like any other method's: densely checked
+collisions (robot vs the door or drawer included, for BL1 as well), the chain constraint
+between the waypoints (an IK branch switch between two waypoints shows up as the end
+effector leaving the handle) and the goal.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from smmp.basegrid import astar, resample_path
+from smmp.goals import joint_indices
+from smmp.ik import IKSettings, solve_ik
+from smmp.motion import Deadline, JointGoal, MotionProblem, MotionResult, Trajectory
+
+from smmp_baselines.smoothing import smooth_dofs
+from smmp_baselines.steps import walk
+
+VARIANTS = ("bl1", "bl2")
+
+
+@dataclass
+class BaselineSettings:
+    variant: str = "bl1"
+    waypoints: int = 30  # base waypoints: the reach path and the opening walk (n steps = waypoints - 1)
+    arm_waypoints: int = 15  # the arm's reach to the handle
+    ik_attempts: int = 200  # per opening step (REFERENCE: 200)
+    accept_within: float = 0.25  # rad: an IK solution this close to the previous arm pose ends the attempts
+    nudges: int = 100  # BL2: object-joint nudges per step (REFERENCE: up to 100)
+    nudge_attempts: int = 20  # BL2: IK attempts per nudge
+    clearance: float = 0.0  # m: an arm pose must keep this distance from what it checks against (the validator: 0)
+    stop_fraction: float = 0.5  # stop the walk once the object joint is within this fraction of the goal tolerance
+    smooth: bool = True  # smooth the A* base path by trajectory optimisation
+    smooth_iterations: int = 50
+    safety_distance: float = 0.0  # d_safe of the smoothing; <= 0: the problem's
+    snap_radius: float = 0.45  # A*: start/goal in a blocked cell snap to a free cell this close
+
+    def __post_init__(self):
+        if self.variant not in VARIANTS:
+            raise ValueError(f"baselines: variant must be one of {VARIANTS}")
+        if self.waypoints < 2 or self.arm_waypoints < 2:
+            raise ValueError("baselines: waypoints and arm_waypoints must be >= 2")
+
+
+class _Failure(Exception):
+    def __init__(self, reason: str, W: np.ndarray | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.W = W
+
+
+class BaselineBackend:
+    """``MotionBackend`` of BL1 / BL2 (see the module docstring)."""
+
+    def __init__(self, variant: str = "bl1", **params):
+        self.settings = BaselineSettings(variant=variant, **params)
+
+    # -- helpers -----------------------------------------------------------------------
+    def _d_safe(self, problem: MotionProblem) -> float:
+        s = self.settings
+        return s.safety_distance if s.safety_distance > 0 else problem.safety_distance
+
+    @staticmethod
+    def _robot_links(akr) -> set[str]:
+        obj = set(akr.obj.tree.links) if akr.obj is not None else set()
+        statics = set(akr.compiled.static_names)
+        return {o for o in akr.compiled.geom_owner if o not in statics and o not in obj}
+
+    @staticmethod
+    def _base_links(akr) -> set[str]:
+        """The robot's base body: its root link and every link fixed to it."""
+        tree = akr.tree
+        root = tree.joints[akr.base_joint_names[-1]].child
+        out, todo = set(), [root]
+        while todo:
+            link = todo.pop()
+            out.add(link)
+            todo.extend(j.child for j in tree.child_joints(link) if j.type == "fixed")
+        return out
+
+    @staticmethod
+    def _pairs_vs_static(akr, links: set[str]) -> np.ndarray:
+        statics = set(akr.compiled.static_names)
+        return np.array([(a in links and b in statics) or (b in links and a in statics)
+                         for a, b in akr.compiled.pair_names], dtype=bool)
+
+    def _base_path(self, problem: MotionProblem, q_from: np.ndarray, base_goal: np.ndarray, pairs: np.ndarray,
+                   deadline: Deadline, info: dict, what: str) -> np.ndarray:
+        """A* + smoothing of the base from ``q_from`` to ``base_goal``; other DoFs as in ``q_from``."""
+        akr = problem.akr
+        s = self.settings
+        bd = np.asarray(akr.base_dofs)
+        T = s.waypoints
+        W = np.repeat(np.asarray(q_from, float)[None], T, axis=0)
+        a, b = q_from[bd[:2]], np.asarray(base_goal, float)[:2]
+        if problem.grid is not None:
+            path = astar(problem.grid, a, b, snap_radius=s.snap_radius, shortcut=True)
+            if path is None:
+                raise _Failure(f"no-base-path: A* found no base path for the {what} "
+                               f"({a[0]:.2f}, {a[1]:.2f}) -> ({b[0]:.2f}, {b[1]:.2f})", W[:1])
+            W[:, bd[:2]] = resample_path(path.points, T)
+            info[f"{what}_astar_length_m"] = round(float(path.length), 4)
+        else:
+            W[:, bd[:2]] = np.linspace(a, b, T)
+        if len(bd) > 2:
+            W[:, bd[2:]] = np.linspace(q_from[bd[2:]], np.asarray(base_goal, float)[2:], T)
+        W[0] = q_from
+        if s.smooth and T > 2:
+            r = smooth_dofs(akr, W, bd, pairs, d_safe=self._d_safe(problem), max_iterations=s.smooth_iterations,
+                            time_limit=min(10.0, max(0.1, 0.3 * deadline.remaining())))
+            info[f"{what}_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
+                                         "max_violation": round(float(r.max_violation), 6)}
+            if r.feasible:
+                W = r.waypoints
+        W[0] = q_from
+        return W
+
+    # -- the backend -------------------------------------------------------------------
+    def solve(self, problem: MotionProblem, initialiser=None) -> MotionResult:
+        t0 = time.perf_counter()
+        deadline = Deadline(problem.time_budget)
+        info: dict = {"baseline": self.settings.variant}
+        if problem.q_goal is None:
+            return MotionResult(None, False, "no goal configuration (the region refiner found none)", 0, 0.0, info)
+        try:
+            if problem.akr.obj is None:
+                W = self._reach(problem, deadline, info)
+            else:
+                W = self._open(problem, deadline, info)
+        except _Failure as f:
+            traj = None if f.W is None else Trajectory(problem.joint_names, f.W)
+            return MotionResult(traj, False, f.reason, 0, time.perf_counter() - t0, info)
+        return MotionResult(Trajectory(problem.joint_names, W), True, "", 0, time.perf_counter() - t0, info)
+
+    def _reach(self, problem: MotionProblem, deadline: Deadline, info: dict) -> np.ndarray:
+        akr = problem.akr
+        s = self.settings
+        bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
+        q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
+        pairs = self._pairs_vs_static(akr, self._robot_links(akr))
+        W1 = self._base_path(problem, q0, qg[bd], pairs, deadline, info, "base")
+        # then the arm, base fixed at the reach pose
+        q_mid = W1[-1]
+        q_end = q_mid.copy()
+        q_end[ad] = qg[ad]
+        sl = np.linspace(0.0, 1.0, s.arm_waypoints)[:, None]
+        W2 = (1 - sl) * q_mid[None] + sl * q_end[None]
+        if deadline.expired():
+            raise _Failure("timeout: after the base path, before the arm", W1)
+        r = smooth_dofs(akr, W2, ad, np.ones(len(akr.compiled.pair_names), bool), d_safe=self._d_safe(problem),
+                        max_iterations=s.smooth_iterations, time_limit=min(10.0, max(0.1, deadline.remaining())))
+        info["arm_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
+                                 "max_violation": round(float(r.max_violation), 6)}
+        if r.feasible:
+            W2 = r.waypoints
+        return np.vstack([W1, W2[1:]])
+
+    def _arm_ik(self, akr, q_template: np.ndarray, prev_arm: np.ndarray, attempts: int, ok, rng) -> np.ndarray | None:
+        """The acceptable arm pose holding the handle nearest ``prev_arm`` (base, object fixed)."""
+        s = self.settings
+        ad = np.asarray(akr.arm_dofs)
+        lo, hi = akr.compiled.lower[ad], akr.compiled.upper[ad]
+        active = np.zeros(akr.nq, bool)
+        active[ad] = True
+        od = np.asarray(akr.object_dofs)
+        here = JointGoal(tuple(akr.compiled.joint_names[i] for i in od), tuple(q_template[od]), 1e-9)
+        best, best_d = None, np.inf
+        for a in range(attempts):
+            q0 = q_template.copy()
+            q0[ad] = prev_arm if a == 0 else rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
+            q, conv = solve_ik(akr, here, q0, IKSettings(), active=active)
+            if not conv or not ok(q):
+                continue
+            d = float(np.linalg.norm(q[ad] - prev_arm))
+            if d < best_d:
+                best, best_d = q, d
+            if np.max(np.abs(q[ad] - prev_arm)) <= s.accept_within:
+                break
+        return best
+
+    def _open(self, problem: MotionProblem, deadline: Deadline, info: dict) -> np.ndarray:
+        akr = problem.akr
+        s = self.settings
+        goal = problem.goal
+        if not isinstance(goal, JointGoal):
+            raise _Failure("unsupported: the baselines open articulated objects (joint goals) only")
+        c = akr.compiled
+        bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
+        gi = joint_indices(akr, goal.joints)
+        target = np.asarray(goal.values, float)
+        q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
+        W = self._base_path(problem, q0, qg[bd], self._pairs_vs_static(akr, self._base_links(akr)),
+                            deadline, info, "base")
+        T = len(W)
+        steps = T - 1
+        rng = np.random.default_rng([int(problem.seed), 11])
+        obj_links = set(akr.obj.tree.links)
+        clearance = s.clearance
+
+        if s.variant == "bl1":
+            def acceptable(q) -> bool:  # the environment and itself; the manipulated object is not modelled
+                if not c.in_collision(q, clearance):
+                    return True
+                return all(a in obj_links or b in obj_links for a, b in c.colliding_pairs(q, clearance))
+        else:
+            def acceptable(q) -> bool:  # everything, the manipulated object included
+                return not c.in_collision(q, clearance)
+
+        state = {"prev": q0.copy()}
+
+        def solve(k: int, value: np.ndarray, nudge: bool):
+            prev = state["prev"]
+            q = prev.copy()
+            q[bd] = W[k, bd]
+            q[gi] = value
+            sol = self._arm_ik(akr, q, prev[ad], s.nudge_attempts if nudge else s.ik_attempts, acceptable, rng)
+            if sol is not None:
+                state["prev"] = sol
+            return sol
+
+        res = walk(s.variant, q0[gi], target, steps, solve, nudges=s.nudges,
+                   tolerance=s.stop_fraction * goal.tolerance, lower=c.lower[gi], upper=c.upper[gi],
+                   expired=deadline.expired)
+        out = np.array([q0] + res.solutions)
+        jumps = np.max(np.abs(np.diff(out[:, ad], axis=0)), axis=1) if len(out) > 1 else np.zeros(0)
+        info["walk"] = {"steps_done": len(res.solutions), "steps": steps, "nudges": res.nudges,
+                        "nudged_steps": res.nudged_steps,
+                        "arm_jumps": int(np.sum(jumps > s.accept_within)),
+                        "max_arm_jump_rad": round(float(np.max(jumps, initial=0.0)), 4)}
+        if res.failed_at is not None:
+            k = res.failed_at
+            if res.timed_out:
+                raise _Failure(f"timeout: opening walk at waypoint {k}/{steps} after {problem.time_budget:g} s "
+                               f"({res.nudges} nudges)", out)
+            value = res.values[-1] if res.values else q0[gi]
+            names = ", ".join(f"{c.joint_names[i]}={v:.3f}" for i, v in zip(gi, value))
+            what = "clear of the environment" if s.variant == "bl1" else "collision-free"
+            raise _Failure(f"no-ik: no {what} arm pose holds the handle at waypoint {k}/{steps} "
+                           f"(from {names})", out)
+        return out

@@ -1,0 +1,149 @@
+"""The baselines BL1 and BL2 (paper, "Comparisons with Baselines"): base first, then the arm.
+
+They run through the same orchestrator and strict validator as every method; their
+trajectories are in the action's AKR (base, arm and object joints).
+"""
+
+import numpy as np
+import pytest
+
+from smmp.actions import PlanningSettings, build_action_problem, parse_action
+from smmp.motion import Deadline
+from smmp.orchestrator import plan_problem
+from smmp.problem import load_problem
+from smmp.refine import GoalRequest
+from smmp.registry import default_registry
+from smmp.stack import stack_from_dict
+from smmp.world import initial_world
+from smmp_baselines.region import RegionGoal
+from smmp_baselines.steps import fixed_step, nudge_offsets, remaining_step, walk
+
+from .conftest import ROOT
+
+DOOR_START = (-1.23, -1.38, 0.0)
+# small budgets: the tests check behaviour, not success rates
+FAST = {"ik_attempts": 20, "smooth_iterations": 20}
+FAST_BL2 = {**FAST, "nudges": 6, "nudge_attempts": 3}
+KNOWN_FAILURES = ("no-ik", "timeout", "no-base-path", "collision", "chain constraint", "goal", "joint limit")
+
+
+@pytest.fixture(scope="module")
+def door():
+    return load_problem(ROOT / "problems" / "door_corridor")
+
+
+@pytest.fixture(scope="module")
+def registry():
+    return default_registry()
+
+
+def plan(problem, registry, method, params, seed=0, start=DOOR_START):
+    stack = stack_from_dict({"method": method, "motion_backend": params}, registry, "test")
+    actions = [parse_action(problem, "pick-akr", ("door", "handle")), parse_action(problem, "place-akr", ("door", "opened"))]
+    return plan_problem(problem, stack, registry, seed=seed, start=start,
+                        settings=PlanningSettings(time_budget=6.0), actions=actions)
+
+
+@pytest.fixture(scope="module")
+def door_bl1(door, registry):
+    return plan(door, registry, "bl1", FAST)
+
+
+@pytest.mark.parametrize("method", ["bl1", "bl2"])
+def test_baselines_give_the_validator_trajectories_in_the_akr_of_each_action(door, registry, door_bl1, method):
+    result = door_bl1 if method == "bl1" else plan(door, registry, "bl2", FAST_BL2)
+    assert result.steps, "no step was planned"
+    assert result.success or any(k in result.failure_reason for k in KNOWN_FAILURES), result.failure_reason
+    pick = result.steps[0]
+    assert pick.action == "pick-akr(door, handle)" and pick.trajectory is not None
+    assert pick.trajectory.joint_names[:3] == ["base_x", "base_y", "base_yaw"]
+    assert "validation" in pick.info
+    if len(result.steps) > 1:  # the opening: base, arm and the door's hinge, judged with the chain constraint
+        place = result.steps[1]
+        assert place.trajectory is not None and place.trajectory.joint_names[-1] == "hinge"
+        W = np.asarray(place.trajectory.waypoints)
+        assert W.shape[1] == len(place.trajectory.joint_names)
+        assert place.success or place.failure_reason
+
+
+def test_pick_moves_the_base_first_then_only_the_arm(door_bl1):
+    W = np.asarray(door_bl1.steps[0].trajectory.waypoints)
+    base, arm = W[:, :3], W[:, 3:9]
+    moving_base = np.any(np.abs(np.diff(base, axis=0)) > 1e-9, axis=1)
+    moving_arm = np.any(np.abs(np.diff(arm, axis=0)) > 1e-9, axis=1)
+    assert not np.any(moving_base & moving_arm)  # never both in one segment
+    last_base = np.nonzero(moving_base)[0].max()
+    assert not np.any(moving_arm[: last_base + 1])
+
+
+def test_same_seed_same_trajectories(door, registry, door_bl1):
+    again = plan(door, registry, "bl1", FAST)
+    assert again.failure_reason == door_bl1.failure_reason
+    for a, b in zip(door_bl1.steps, again.steps):
+        np.testing.assert_array_equal(a.trajectory.waypoints, b.trajectory.waypoints)
+
+
+def test_fixed_step_is_constant_and_remaining_step_recovers_from_a_nudge():
+    assert fixed_step(np.array([0.0]), np.array([1.5]), 30) == pytest.approx(0.05)
+    # after being nudged to 0.5 at step 10 of 30, BL2 spreads what is left over the 20 steps left
+    assert remaining_step(np.array([0.5]), np.array([1.5]), 20) == pytest.approx(0.05)
+    assert remaining_step(np.array([0.6]), np.array([1.5]), 20) == pytest.approx(0.045)
+    values = walk("bl2", [0.0], [1.5], 30, lambda k, v, n: "ok").values
+    assert values[-1] == pytest.approx([1.5]) and len(values) == 30
+    values = walk("bl1", [0.0], [1.5], 30, lambda k, v, n: "ok").values
+    np.testing.assert_allclose(np.diff(np.ravel(values)), 0.05)
+
+
+def test_nudges_are_tenths_of_the_step_alternating_in_sign():
+    offs = np.ravel(nudge_offsets(np.array([0.05]), 4))
+    np.testing.assert_allclose(offs, [0.005, -0.005, 0.01, -0.01])
+    assert len(nudge_offsets(np.array([0.05]), 100)) == 100
+
+
+def test_bl2_nudges_the_object_past_a_colliding_value_where_bl1_fails():
+    # the arm cannot hold the handle (collision) for object values in (0.49, 0.515)
+    def solve(k, value, nudge):
+        return None if 0.49 < value[0] < 0.515 else ("arm", float(value[0]))
+
+    bl1 = walk("bl1", [0.0], [1.5], 30, solve)
+    assert bl1.failed_at == 10 and bl1.nudges == 0  # 10 * 0.05 = 0.5 collides
+    bl2 = walk("bl2", [0.0], [1.5], 30, solve, nudges=100)
+    assert bl2.failed_at is None and bl2.nudged_steps >= 1
+    values = np.ravel(bl2.values)
+    assert not np.any((values > 0.49) & (values < 0.515))
+    assert abs(values[9] - 0.5) > 1e-9  # the step's value changed
+    assert values[-1] == pytest.approx(1.5)  # the remaining-step rule still reaches the target
+
+
+def test_bl2_gives_up_after_its_nudges():
+    res = walk("bl2", [0.0], [1.5], 30, lambda k, v, n: None if k == 3 else "ok", nudges=7)
+    assert res.failed_at == 3 and res.nudges == 7
+
+
+def test_region_refiner_samples_base_goals_inside_the_reach_region(door):
+    world = initial_world(door, DOOR_START)
+    ap = build_action_problem(door, world, parse_action(door, "pick-akr", ("door", "handle")), PlanningSettings())
+    mp = ap.problem
+    region = door.object("door").regions["reach"]
+    assert mp.base_region == region
+    request = GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))
+    refiner = RegionGoal(max_solutions=3, max_tries=300)
+    for _ in range(50):
+        q = refiner.seed(request, request.rng)
+        assert region.contains(*q[mp.akr.base_dofs])
+    request = GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))
+    q = refiner.select_goal(request)
+    assert q is not None and region.contains(*q[mp.akr.base_dofs])
+    from smmp.goals import goal_reached
+
+    assert goal_reached(mp.akr, q, mp.goal) and not mp.akr.compiled.in_collision(q)
+    again = RegionGoal(max_solutions=3, max_tries=300).select_goal(
+        GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0)))
+    np.testing.assert_array_equal(q, again)
+
+
+def test_place_uses_the_final_region(door):
+    from smmp.actions import base_region
+
+    obj = door.object("door")
+    assert base_region(obj, parse_action(door, "place-akr", ("door", "opened"))) == obj.regions["final"]
