@@ -269,6 +269,7 @@ class SQPSettings:
     qp_max_iter: int = 4000
     qp_polish: bool = False
     osqp_settings: dict = field(default_factory=dict)  # passed to OSQP.setup as is
+    qp_solver: str = "osqp"  # or "piqp" (needs the piqp package; see _PIQPQP)
     second_order_correction: bool = True
     record_history: bool = True
 
@@ -675,6 +676,78 @@ class _QP:
         return res
 
 
+class _QPResult:
+    """The parts of an OSQP result the solver loop reads (for other QP solvers)."""
+
+    class _Info:
+        def __init__(self, status: str, iters: int):
+            self.status = status
+            self.iter = iters
+
+    def __init__(self, x, y, status: str, iters: int):
+        self.x, self.y, self.info = x, y, self._Info(status, iters)
+
+
+class _PIQPQP(_QP):
+    """The same QP solved by PIQP (sparse proximal interior point; ``qp_solver="piqp"``).
+
+    Added for the trajopt backend: the l1-penalty QPs are LP-like, where OSQP's ADMM
+    needed ~1000 iterations (65 ms) per solve on a 30 x 10 door-opening problem while PIQP
+    needed 14 (17 ms), with exact solutions. Box/trust rows and ``s >= 0`` become PIQP's
+    variable bounds, all other rows two-sided ``G`` rows; the sparsity stays fixed, so
+    re-solves are ``update`` calls. PIQP has no time limit: the loop's deadline applies
+    between solves.
+    """
+
+    def solve(self, time_limit: float, matrix_changed: bool):
+        import piqp
+
+        s = self.settings
+        N, nz = self.N, self.nz
+        keep = self._keep_rows()
+        if self.solver is None or matrix_changed or not hasattr(self, "_G"):
+            A = sp.csc_matrix((self.Ax, self.A_indices, self.A_indptr), shape=(self.m, nz))
+            self._G = A[keep].tocsc()
+            self._G.sort_indices()
+        l, u = self.l[keep].copy(), self.u[keep].copy()
+        l[l <= -_OSQP_INF] = -np.inf
+        u[u >= _OSQP_INF] = np.inf
+        xl = np.full(nz, -np.inf)
+        xu = np.full(nz, np.inf)
+        xl[:N] = np.where(self.l[:N] <= -_OSQP_INF, -np.inf, self.l[:N])
+        xu[:N] = np.where(self.u[:N] >= _OSQP_INF, np.inf, self.u[:N])
+        xl[N + self.me:] = 0.0
+        if self.solver is None:
+            self._Pfull = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
+            self.solver = piqp.SparseSolver()
+            st = self.solver.settings
+            st.verbose = False
+            st.eps_abs = s.qp_eps_abs
+            st.eps_rel = s.qp_eps_rel
+            st.max_iter = min(int(s.qp_max_iter), 250)
+            for k, v in s.osqp_settings.items():  # solver-specific settings, passed as given
+                setattr(st, k, v)
+            self.solver.setup(self._Pfull, self.q.copy(), None, None, self._G, l, u, xl, xu)
+        else:
+            self.solver.update(P=None, c=self.q.copy(), A=None, b=None,
+                               G=self._G if matrix_changed else None, h_l=l, h_u=u, x_l=xl, x_u=xu)
+        status = self.solver.solve()
+        res = self.solver.result
+        name = {piqp.PIQP_SOLVED: "solved", piqp.PIQP_MAX_ITER_REACHED: "maximum iterations reached",
+                piqp.PIQP_PRIMAL_INFEASIBLE: "primal infeasible", piqp.PIQP_DUAL_INFEASIBLE: "dual infeasible",
+                }.get(status, f"piqp {status}")
+        x = np.array(res.x) if status in (piqp.PIQP_SOLVED, piqp.PIQP_MAX_ITER_REACHED) else None
+        return _QPResult(x, None, name, int(res.info.iter))
+
+    def _keep_rows(self) -> np.ndarray:
+        if not hasattr(self, "_keep"):
+            keep = np.ones(self.m, bool)
+            keep[: self.N] = False  # box / trust region -> variable bounds
+            keep[self.r_sl] = False  # s >= 0 -> variable bounds
+            self._keep = np.nonzero(keep)[0]
+        return self._keep
+
+
 _OK_QP = {"solved", "solved inaccurate", "maximum iterations reached"}
 
 
@@ -778,7 +851,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
             and np.all(np.isfinite(eq_J)) and np.all(np.isfinite(in_J))):
         raise ValueError("solve_sqp: constraint callbacks returned non-finite values at the initial guess")
 
-    qp = _QP(problem, eq, ineq, s)
+    qp = (_PIQPQP if s.qp_solver == "piqp" else _QP)(problem, eq, ineq, s)
     mu = s.penalty_initial
     qp.set_penalty(mu)
     w_eq, w_in = eq.row_weights, ineq.row_weights

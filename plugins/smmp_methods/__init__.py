@@ -1,0 +1,1 @@
+"""Named planning stacks (methods) built from the built-in components."""

@@ -1,0 +1,538 @@
+"""The ``trajopt`` motion backend: the paper's trajectory optimisation in the A-Space.
+
+Variables are the waypoints ``q_1..q_T`` of the AKR (waypoint-major, ``x[t*n + j]``).
+The problem handed to :func:`smmp_trajopt.sqp.solve_sqp` is
+
+* objective: ``Σ_t ‖W_v δq_t‖² + Σ_t ‖W_a δ²q_t‖²`` with diagonal weights per DoF kind
+  (base x/y, base yaw, arm, object), paper eq. "opt_objective";
+* hard bounds: joint limits at every waypoint; ``q_1`` pinned to ``q_start``; a joint goal
+  (``JointGoal``: the door hinge at 1.5 rad) becomes bounds on ``q_T`` of ±``goal_fraction``
+  of its tolerance, so the final waypoint is inside the tolerance by construction;
+* hard linear rows: per-step velocity and acceleration limits (paper eqs. cnt_vel, cnt_acc);
+* ``chain`` (equality, l1): ``h_chain(q_t) = 0`` at t = 2..T (skipped when ``chain_dim == 0``);
+* ``goal`` (equality, l1, pose goals only): ``task_residual(q_T) = 0`` — the same residual
+  the validator's ``goal_reached`` measures, driven to zero, not just into the tolerance;
+* ``collision`` (inequality, l1 hinge): ``d_safe − sd ≤ 0`` for the ``K`` most critical
+  pairs (obstacle and self) within ``d_safe + collision_margin`` at every free waypoint;
+  unused slots are zero rows with value −1;
+* ``collision_between`` (same, between waypoints): the same K slots at points
+  ``(1 − a) q_t + a q_{t+1}`` of every segment (``segment_samples`` fractions, evenly
+  spaced), whose Jacobian splits as ``(1 − a) ∂sd`` / ``a ∂sd`` over the two waypoints —
+  a discrete stand-in for TrajOpt's swept-volume ("continuous") term.
+
+After each SQP solve the waypoints are polished onto the chain manifold (and the final one
+onto the goal) with a few min-norm Gauss–Newton steps, then the trajectory is checked
+densely with the core validator. A collision the validator finds between waypoints adds a
+collision sample at that spot and the problem is re-solved from the current solution
+(``refine_passes`` times at most). Failing that, the next of ``retries`` attempts starts
+from the initial trajectory plus a smooth random bump (seeded by ``problem.seed``).
+Every attempt and pass shares ``problem.time_budget``. The backend never raises for an
+unsolvable problem; the result says why it failed.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from smmp.goals import goal_reached, joint_indices, task_residual
+from smmp.kinematics.collision import distance_rows
+from smmp.motion import Deadline, JointGoal, MotionProblem, MotionResult, Trajectory
+from smmp.validate import colliding_pair, dense_samples, validate
+from smmp_trajopt.sqp import (
+    ConstraintGroup,
+    SparsityPattern,
+    SQPProblem,
+    SQPSettings,
+    acceleration_limit_rows,
+    pin_waypoint,
+    smoothness_cost,
+    solve_sqp,
+    stack_linear,
+    velocity_limit_rows,
+    waypoint_bounds,
+)
+
+UNUSED_SLOT = -1.0  # value of an unused collision slot (an inequality comfortably satisfied)
+
+
+@dataclass
+class TrajOptSettings:
+    """Everything the backend can be told (the component parameters, see plugin.py)."""
+
+    waypoints: int = 30
+    # per DoF kind: base x/y, base yaw (and other base rotations), arm, object joints
+    velocity_weights: tuple[float, ...] = (1.0, 0.5, 1.0, 0.5)
+    acceleration_weights: tuple[float, ...] = (2.0, 1.0, 2.0, 1.0)
+    max_step: tuple[float, ...] = (0.5, 0.5, 0.5, 0.5)  # per waypoint step (m or rad)
+    max_acceleration: tuple[float, ...] = (0.3, 0.3, 0.3, 0.3)  # per step^2
+    safety_distance: float = 0.0  # <= 0: the problem's
+    collision_margin: float = 0.08  # pairs closer than safety + margin get rows
+    collision_slots: int = 4  # K rows per waypoint / segment sample
+    segment_samples: int = 0  # collision samples inside every segment (more are added where the dense check collides)
+    collision_weight: float = 1.0
+    chain_weight: float = 1.0
+    goal_weight: float = 1.0
+    goal_fraction: float = 0.5  # joint goals: bounds at this fraction of the tolerance
+    max_iterations: int = 100
+    time_limit: float = 80.0  # per SQP solve (the problem's budget caps it)
+    retries: int = 5  # attempts in all (REFERENCE: 5 per action)
+    retry_perturbation: float = 0.3  # amplitude (m / rad) of the smooth bump of a retry
+    project_initial: bool = True  # put the initial trajectory on the chain manifold first
+    refine_passes: int = 3  # re-solves after adding samples where the dense check collides
+    constraint_tolerance: float = 5e-3  # REFERENCE; the polish step then tightens the chain
+    min_improve_frac: float = 1e-3  # stop when the predicted merit gain is below this fraction
+    trust_region: float = 0.1
+    penalty_initial: float = 10.0
+    qp_solver: str = "piqp"  # "piqp" (interior point, robust on these LP-like QPs) or "osqp"
+    qp_eps: float = 1e-3
+    qp_max_iter: int = 4000
+    osqp_settings: dict = field(default_factory=dict)  # passed through to OSQP (not a component parameter)
+
+    def __post_init__(self):
+        if self.waypoints < 3:
+            raise ValueError("trajopt: waypoints must be >= 3")
+
+
+def _per_kind(akr, values, what: str) -> np.ndarray:
+    """Expand (base_xy, base_rot, arm, object) values to one per AKR DoF."""
+    vals = list(values)
+    if len(vals) == 1:
+        vals = vals * 4
+    if len(vals) != 4:
+        raise ValueError(f"trajopt: {what}: expected 4 values (base xy, base rotation, arm, object), got {len(vals)}")
+    out = np.full(akr.nq, vals[3], dtype=float)
+    base = list(akr.base_dofs)
+    names = akr.compiled.joint_names
+    for i in base:
+        prismatic = names[i] in ("base_x", "base_y", "base_z")
+        out[i] = vals[0] if prismatic else vals[1]
+    out[list(akr.arm_dofs)] = vals[2]
+    return out
+
+
+@dataclass
+class _Samples:
+    """Collision sample points: waypoints (t, 0) and points inside segments (t, a)."""
+
+    waypoints: np.ndarray  # (k,) waypoint indices
+    seg_t: np.ndarray  # (m,) segment start indices
+    seg_a: np.ndarray  # (m,) fractions in (0, 1)
+
+
+class TrajOptProblem:
+    """The SQP problem of one motion problem, with its constraint callbacks.
+
+    Kept as an object so that tests can evaluate every group and compare Jacobians with
+    finite differences, exactly as the solver sees them.
+    """
+
+    def __init__(self, problem: MotionProblem, s: TrajOptSettings, samples: _Samples | None = None):
+        self.problem = problem
+        self.s = s
+        akr = problem.akr
+        self.akr = akr
+        self.c = akr.compiled
+        T, n = s.waypoints, akr.nq
+        self.T, self.n = T, n
+        self.d_safe = s.safety_distance if s.safety_distance > 0 else problem.safety_distance
+        self.margin = self.d_safe + s.collision_margin
+        self.K = s.collision_slots
+        if samples is None:
+            fr = (np.arange(1, s.segment_samples + 1) / (s.segment_samples + 1)) if s.segment_samples > 0 else np.zeros(0)
+            seg_t = np.repeat(np.arange(T - 1), len(fr))
+            seg_a = np.tile(fr, T - 1)
+            samples = _Samples(np.arange(1, T), seg_t, seg_a)
+        self.samples = samples
+
+        P = smoothness_cost(T, n, _per_kind(akr, s.velocity_weights, "velocity_weights"),
+                            _per_kind(akr, s.acceleration_weights, "acceleration_weights"))
+        lb, ub = waypoint_bounds(T, self.c.lower, self.c.upper)
+        q0 = np.clip(np.asarray(problem.q_start, dtype=float), self.c.lower, self.c.upper)
+        lb, ub = pin_waypoint(lb, ub, n, 0, q0)
+        lb[0:n] = ub[0:n] = np.asarray(problem.q_start, dtype=float)  # exact, even if outside limits
+        goal = problem.goal
+        groups: list[ConstraintGroup] = []
+        if isinstance(goal, JointGoal):
+            idx = joint_indices(akr, goal.joints)
+            tol = s.goal_fraction * goal.tolerance
+            v = np.asarray(goal.values, dtype=float)
+            k = (T - 1) * n + idx
+            lb[k] = np.maximum(lb[k], v - tol)
+            ub[k] = np.minimum(ub[k], v + tol)
+            if np.any(lb[k] > ub[k]):  # goal outside the joint limits: keep it infeasible but well-posed
+                lb[k] = ub[k] = np.clip(v, self.c.lower[idx], self.c.upper[idx])
+        else:
+            r, _ = task_residual(akr, q0, goal)
+            self.goal_rows = len(r)
+            groups.append(ConstraintGroup(
+                "goal", "eq", SparsityPattern.waypoint_rows(T, n, len(r), waypoints=[T - 1]),
+                self._goal, weight=s.goal_weight))
+        if akr.chain_dim > 0:
+            groups.append(ConstraintGroup(
+                "chain", "eq", SparsityPattern.waypoint_rows(T, n, akr.chain_dim, waypoints=range(1, T)),
+                self._chain, weight=s.chain_weight))
+        if self.K > 0 and len(self.c.pair_names):
+            groups.append(ConstraintGroup(
+                "collision", "ineq", SparsityPattern.waypoint_rows(T, n, self.K, waypoints=samples.waypoints),
+                self._collision_waypoints, weight=s.collision_weight))
+            if len(samples.seg_t):
+                cols = []
+                for t in samples.seg_t.tolist():
+                    cols.extend([np.arange(t * n, (t + 2) * n)] * self.K)
+                groups.append(ConstraintGroup(
+                    "collision_between", "ineq", SparsityPattern.from_rows(cols),
+                    self._collision_between, weight=s.collision_weight))
+        vmax = _per_kind(akr, s.max_step, "max_step")
+        amax = _per_kind(akr, s.max_acceleration, "max_acceleration")
+        linear = stack_linear(velocity_limit_rows(T, n, vmax), acceleration_limit_rows(T, n, amax))
+        self.lb, self.ub = lb, ub
+        self.sqp = SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups)
+
+    # -- callbacks ---------------------------------------------------------------------
+    def _wp(self, x):
+        return x.reshape(self.T, self.n)
+
+    def _goal(self, x):
+        r, J = task_residual(self.akr, self._wp(x)[-1], self.problem.goal)
+        return r, J
+
+    def _chain(self, x):
+        Q = self._wp(x)
+        m = self.akr.chain_dim
+        vals = np.empty((self.T - 1, m))
+        jac = np.empty((self.T - 1, m, self.n))
+        for t in range(1, self.T):
+            jac[t - 1] = self.akr.chain_jacobian(Q[t])
+            vals[t - 1] = self.akr.chain_residual(Q[t])
+        return vals.ravel(), jac
+
+    def _slots(self, q):
+        """K most critical pairs at q: hinge values d_safe - d and their Jacobian rows."""
+        d, J, _ = distance_rows(self.c, q, self.margin)
+        vals = np.full(self.K, UNUSED_SLOT)
+        jac = np.zeros((self.K, self.n))
+        if len(d):
+            order = np.argsort(d, kind="stable")[: self.K]
+            k = len(order)
+            vals[:k] = self.d_safe - d[order]
+            jac[:k] = -J[order]
+        return vals, jac
+
+    def _collision_waypoints(self, x):
+        Q = self._wp(x)
+        wps = self.samples.waypoints
+        vals = np.empty((len(wps), self.K))
+        jac = np.empty((len(wps), self.K, self.n))
+        for i, t in enumerate(wps.tolist()):
+            vals[i], jac[i] = self._slots(Q[t])
+        return vals.ravel(), jac
+
+    def _collision_between(self, x):
+        Q = self._wp(x)
+        st, sa = self.samples.seg_t, self.samples.seg_a
+        vals = np.empty((len(st), self.K))
+        jac = np.empty((len(st), self.K, 2 * self.n))
+        for i, (t, a) in enumerate(zip(st.tolist(), sa.tolist())):
+            v, J = self._slots((1.0 - a) * Q[t] + a * Q[t + 1])
+            vals[i] = v
+            jac[i, :, : self.n] = (1.0 - a) * J
+            jac[i, :, self.n:] = a * J
+        return vals.ravel(), jac
+
+    def with_samples(self, seg_t, seg_a) -> "TrajOptProblem":
+        """The same problem with extra collision samples inside segments."""
+        st = np.concatenate([self.samples.seg_t, np.asarray(seg_t, dtype=int)])
+        sa = np.concatenate([self.samples.seg_a, np.asarray(seg_a, dtype=float)])
+        order = np.lexsort((sa, st))
+        return TrajOptProblem(self.problem, self.s, _Samples(self.samples.waypoints, st[order], sa[order]))
+
+
+# --------------------------------------------------------------------------------------
+# Polishing and checks
+# --------------------------------------------------------------------------------------
+
+
+def polish(problem: MotionProblem, W: np.ndarray, iterations: int = 3) -> np.ndarray:
+    """Project waypoints 2..T onto the chain manifold (min-norm Gauss–Newton steps) and
+    the last one also onto a pose goal; joint limits kept, joint goals untouched."""
+    akr = problem.akr
+    lo, hi = akr.compiled.lower, akr.compiled.upper
+    W = W.copy()
+    pose_goal = not isinstance(problem.goal, JointGoal)
+    frozen = np.zeros(akr.nq, bool)
+    if not pose_goal:
+        frozen[joint_indices(akr, problem.goal.joints)] = True
+    for t in range(1, len(W)):
+        last = t == len(W) - 1
+        if akr.chain_dim == 0 and not (last and pose_goal):
+            continue
+        q = W[t]
+        for _ in range(iterations):
+            rs, Js = [], []
+            if akr.chain_dim > 0:
+                rs.append(akr.chain_residual(q))
+                Js.append(akr.chain_jacobian(q))
+            if last and pose_goal:
+                r, J = task_residual(akr, q, problem.goal)
+                rs.append(r)
+                Js.append(J)
+            r, J = np.concatenate(rs), np.vstack(Js)
+            if np.max(np.abs(r)) < 1e-7:
+                break
+            if last:
+                J = J * ~frozen  # keep the joint goal's value
+            dq = -J.T @ np.linalg.solve(J @ J.T + 1e-9 * np.eye(len(r)), r)
+            q = np.clip(q + dq, lo, hi)
+        W[t] = q
+    return W
+
+
+def project_initial(problem: MotionProblem, W: np.ndarray, iterations: int = 10, base_weight: float = 3.0,
+                    keep_last: bool = True) -> np.ndarray:
+    """Put an initial trajectory on the chain manifold: each waypoint in turn, with the
+    object joints held at their initial values, takes the previous waypoint's correction
+    and then min-norm Gauss–Newton steps on ``h_chain`` (an IK along the object path)."""
+    akr = problem.akr
+    if akr.chain_dim == 0:
+        return W
+    lo, hi = akr.compiled.lower, akr.compiled.upper
+    free = np.ones(akr.nq, bool)
+    free[list(akr.object_dofs)] = False
+    winv = np.ones(akr.nq)
+    winv[list(akr.base_dofs)] = 1.0 / base_weight**2  # the base keeps to its (A*) path, the arm adapts
+    winv = winv[free]
+    out = W.copy()
+    carry = np.zeros(akr.nq)
+    for t in range(1, len(W)):
+        q = np.clip(W[t] + carry, lo, hi)
+        for _ in range(iterations):
+            r = akr.chain_residual(q)
+            if np.max(np.abs(r)) < 1e-6:
+                break
+            J = akr.chain_jacobian(q)[:, free]
+            JW = J * winv
+            dq = -JW.T @ np.linalg.solve(JW @ J.T + 1e-6 * np.eye(len(r)), r)
+            dq *= min(1.0, 0.3 / max(1e-12, np.max(np.abs(dq))))
+            q[free] = np.clip(q[free] + dq, lo[free], hi[free])
+        if t < len(W) - 1 or not keep_last:
+            out[t] = q
+            carry = q - W[t]
+    return out
+
+
+def follow_initial(problem: MotionProblem, T: int, base_weight: float = 3.0) -> np.ndarray | None:
+    """A constraint-following initial trajectory for an action that moves an object: the
+    object joints go linearly from the start to the goal configuration's values (or the
+    joint goal's), the robot starts at ``q_start`` and follows the held link waypoint by
+    waypoint with weighted min-norm steps (``project_initial``). None without a chain."""
+    akr = problem.akr
+    if akr.chain_dim == 0 or len(akr.object_dofs) == 0:
+        return None
+    obj = list(akr.object_dofs)
+    end = np.array(problem.q_start, dtype=float)
+    if problem.q_goal is not None:
+        end[obj] = problem.q_goal[obj]
+    if isinstance(problem.goal, JointGoal):
+        end[joint_indices(akr, problem.goal.joints)] = problem.goal.values
+    s = np.linspace(0.0, 1.0, T)[:, None]
+    W = np.repeat(np.asarray(problem.q_start, dtype=float)[None], T, axis=0)
+    W[:, obj] = (1 - s) * W[0, obj] + s * end[obj]
+    W = project_initial(problem, W, base_weight=base_weight, keep_last=False)
+    return W
+
+
+def worst_pair(tp: "TrajOptProblem", W: np.ndarray) -> str:
+    """`` (a vs b at waypoint t)`` for the pair deepest inside the safety distance."""
+    best = (np.inf, "", 0)
+    for t in range(1, len(W)):
+        d, _, ids = distance_rows(tp.c, W[t], tp.d_safe)
+        if len(d) and d.min() < best[0]:
+            k = int(np.argmin(d))
+            best = (float(d[k]), " vs ".join(tp.c.pair_names[int(ids[k])]), t)
+    return f" ({best[1]} at {best[0]:.3f} m, waypoint {best[2] + 1})" if best[1] else ""
+
+
+def dense_collisions(problem: MotionProblem, W: np.ndarray, resolution: float) -> list[tuple[int, float]]:
+    """Segments (t, a) where the dense samples collide: the middle of each colliding run."""
+    compiled = problem.akr.compiled
+    hits: dict[int, list[float]] = {}
+    for tf, q in dense_samples(compiled, W, resolution):
+        if tf == 0.0:
+            continue
+        if colliding_pair(compiled, q) is not None:
+            t = int(np.ceil(tf)) - 1
+            hits.setdefault(t, []).append(tf - t)
+    out = []
+    for t, fr in hits.items():
+        a = float(np.clip(np.median(fr), 0.05, 0.95))
+        out.append((t, a))
+    return out
+
+
+def _resolution(problem: MotionProblem) -> float:
+    from smmp.validate import MAX_RESOLUTION
+
+    return min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
+
+
+def smooth_bump(rng: np.random.Generator, T: int, scale: np.ndarray) -> np.ndarray:
+    """A random perturbation that vanishes at both ends: one sine arch per DoF."""
+    s = np.sin(np.pi * np.linspace(0.0, 1.0, T))[:, None]
+    return s * rng.normal(0.0, 1.0, len(scale))[None, :] * scale[None, :]
+
+
+# --------------------------------------------------------------------------------------
+# The backend
+# --------------------------------------------------------------------------------------
+
+
+@dataclass
+class _Attempt:
+    W: np.ndarray
+    reason: str
+    success: bool
+    info: dict = field(default_factory=dict)
+
+
+class TrajOptBackend:
+    """``MotionBackend`` by sequential convex optimisation (see the module docstring)."""
+
+    def __init__(self, **params):
+        fields = TrajOptSettings.__dataclass_fields__
+        kw = {k: (tuple(v) if isinstance(v, (list, tuple)) else v) for k, v in params.items() if k in fields}
+        unknown = set(params) - set(fields)
+        if unknown:
+            raise TypeError(f"trajopt: unknown settings {sorted(unknown)}")
+        self.settings = TrajOptSettings(**kw)
+
+    def sqp_settings(self, time_limit: float) -> SQPSettings:
+        s = self.settings
+        qp_solver = s.qp_solver
+        if qp_solver == "piqp" and not _have_piqp():
+            qp_solver = "osqp"
+        return SQPSettings(
+            max_iterations=s.max_iterations, time_limit_s=max(1e-3, time_limit),
+            constraint_tolerance=s.constraint_tolerance, trust_region_initial=s.trust_region,
+            min_approx_improve_frac=s.min_improve_frac,
+            penalty_initial=s.penalty_initial, record_history=False, qp_eps_abs=s.qp_eps, qp_eps_rel=s.qp_eps,
+            qp_max_iter=s.qp_max_iter, osqp_settings=dict(s.osqp_settings), qp_solver=qp_solver)
+
+    def initial(self, problem: MotionProblem, initialiser) -> tuple[np.ndarray, str]:
+        T, n = self.settings.waypoints, problem.akr.nq
+        note = ""
+        W = None
+        if initialiser is not None:
+            try:
+                W = np.asarray(initialiser.initial_trajectory(problem, T), dtype=float)
+                note = getattr(initialiser, "last_note", "") or ""
+            except Exception as exc:  # a broken initialiser must not kill the plan
+                note = f"initialiser failed ({type(exc).__name__}: {exc}); using a straight line"
+                W = None
+        if W is None or W.shape != (T, n) or not np.all(np.isfinite(W)):
+            goal = problem.q_start if problem.q_goal is None else problem.q_goal
+            s = np.linspace(0.0, 1.0, T)[:, None]
+            W = (1 - s) * problem.q_start[None] + s * np.asarray(goal)[None]
+        W = W.copy()
+        W[0] = problem.q_start
+        return W, note
+
+    def solve(self, problem: MotionProblem, initialiser) -> MotionResult:
+        t_start = time.perf_counter()
+        deadline = Deadline(problem.time_budget)
+        s = self.settings
+        info: dict = {"attempts": [], "waypoints": s.waypoints}
+        try:
+            W0, note = self.initial(problem, initialiser)
+        except Exception as exc:  # pragma: no cover - defensive
+            return MotionResult(None, False, f"no initial trajectory: {exc}", 0, time.perf_counter() - t_start, info)
+        if note:
+            info["initialiser_note"] = note
+        base = TrajOptProblem(problem, s)
+        rng = np.random.default_rng([int(problem.seed), 7])
+        scale = np.full(problem.akr.nq, s.retry_perturbation)
+        scale[list(problem.akr.object_dofs)] = 0.0
+        best: _Attempt | None = None
+        iterations = 0
+        for attempt in range(max(1, s.retries)):
+            if deadline.expired():
+                break
+            x0 = W0 if attempt == 0 else W0 + smooth_bump(rng, s.waypoints, scale)
+            x0 = np.clip(x0, problem.akr.compiled.lower, problem.akr.compiled.upper)
+            x0[0] = problem.q_start
+            if s.project_initial:
+                x0 = project_initial(problem, x0)
+            res = self._attempt(problem, base, x0, deadline)
+            iterations += res.info.get("iterations", 0)
+            info["attempts"].append({k: v for k, v in res.info.items()})
+            if res.success:
+                best = res
+                break
+            if best is None or _rank(res) < _rank(best):
+                best = res
+        elapsed = time.perf_counter() - t_start
+        if best is None:
+            return MotionResult(None, False, f"timeout: no attempt within the time budget {problem.time_budget:g} s",
+                                iterations, elapsed, info)
+        traj = Trajectory(problem.joint_names, best.W)
+        reason = "" if best.success else best.reason
+        if not best.success and deadline.expired():
+            reason = f"timeout after {len(info['attempts'])} attempt(s): {best.reason}"
+        return MotionResult(traj, best.success, reason, iterations, elapsed, info)
+
+    def _attempt(self, problem: MotionProblem, tp: TrajOptProblem, x0: np.ndarray, deadline: Deadline) -> _Attempt:
+        s = self.settings
+        x = x0.reshape(-1)
+        log: dict = {"iterations": 0, "qp_solves": 0, "passes": 0}
+        W = x0
+        reason = "not solved"
+        for p in range(s.refine_passes + 1):
+            if deadline.expired():
+                reason = f"timeout ({reason})"
+                break
+            try:
+                r = solve_sqp(tp.sqp, x, self.sqp_settings(min(s.time_limit, deadline.remaining())))
+            except ValueError as exc:  # malformed numbers (NaN from a degenerate model): a failure
+                return _Attempt(W, f"optimiser error: {exc}", False, log)
+            log["iterations"] += r.iterations
+            log["qp_solves"] += r.qp_solves
+            log["passes"] = p + 1
+            log["status"] = r.status
+            log["violations"] = {k: round(v, 6) for k, v in r.violations.items()}
+            for k, v in (("sqp_time_s", r.time_s), ("callback_time_s", r.callback_time_s), ("qp_time_s", r.qp_time_s)):
+                log[k] = round(log.get(k, 0.0) + v, 4)
+            x = r.x
+            W = polish(problem, x.reshape(tp.T, tp.n))
+            if not r.feasible:
+                worst = max(r.violations, key=r.violations.get) if r.violations else "?"
+                reason = f"did not converge ({r.status}): {worst} violation {r.max_violation:.3g}"
+                if worst.startswith("collision"):
+                    reason += " m" + worst_pair(tp, x.reshape(tp.T, tp.n))
+                return _Attempt(W, reason, False, log)
+            check = validate(problem, Trajectory(problem.joint_names, W))
+            if check.success:
+                return _Attempt(W, "", True, log)
+            reason = check.reason
+            if not reason.startswith("collision"):
+                return _Attempt(W, reason, False, log)
+            hits = dense_collisions(problem, W, _resolution(problem))
+            if not hits or p == s.refine_passes:
+                break
+            tp = tp.with_samples([h[0] for h in hits], [h[1] for h in hits])
+            x = W.reshape(-1)
+            log["added_samples"] = log.get("added_samples", 0) + len(hits)
+        return _Attempt(W, reason, False, log)
+
+
+def _have_piqp() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("piqp") is not None
+
+
+def _rank(a: _Attempt) -> tuple:
+    """Order of failed attempts for the report: later (more refined) checks first."""
+    order = ("did not converge", "optimiser error", "timeout")
+    return (any(a.reason.startswith(o) for o in order), a.info.get("iterations", 0))

@@ -1,0 +1,57 @@
+"""Registers the ``trajopt`` motion backend (entry point ``trajopt`` in group ``smmp``)."""
+
+from __future__ import annotations
+
+from smmp.components import Component, Param
+from smmp.hookspecs import hookimpl
+
+_D = None  # filled lazily from TrajOptSettings so defaults live in one place
+
+
+def _defaults():
+    global _D
+    if _D is None:
+        from smmp_trajopt.backend import TrajOptSettings
+
+        _D = TrajOptSettings()
+    return _D
+
+
+def _factory(**params):
+    from smmp_trajopt.backend import TrajOptBackend
+
+    return TrajOptBackend(**params)
+
+
+def params() -> tuple[Param, ...]:
+    d = _defaults()
+    kinds = "[base x/y, base yaw, arm, object]"
+    return (
+        Param("waypoints", "int", d.waypoints, "T, waypoints of the trajectory (REFERENCE: 30)"),
+        Param("velocity_weights", "list[float]", list(d.velocity_weights), f"W_v diagonal per DoF kind {kinds}"),
+        Param("acceleration_weights", "list[float]", list(d.acceleration_weights), f"W_a diagonal per DoF kind {kinds}"),
+        Param("max_step", "list[float]", list(d.max_step), f"velocity limit per waypoint step {kinds} (m or rad)"),
+        Param("max_acceleration", "list[float]", list(d.max_acceleration), f"acceleration limit per step^2 {kinds}"),
+        Param("safety_distance", "float", d.safety_distance, "dist_safe of the collision hinge (m); <= 0: the problem's"),
+        Param("collision_margin", "float", d.collision_margin, "pairs closer than dist_safe + this get rows (m)"),
+        Param("collision_slots", "int", d.collision_slots, "K: collision rows per waypoint and per segment sample"),
+        Param("segment_samples", "int", d.segment_samples, "collision samples inside every segment (0: waypoints only)"),
+        Param("collision_weight", "float", d.collision_weight, "penalty weight of the collision rows"),
+        Param("chain_weight", "float", d.chain_weight, "penalty weight of the chain constraint rows"),
+        Param("goal_weight", "float", d.goal_weight, "penalty weight of pose-goal rows"),
+        Param("goal_fraction", "float", d.goal_fraction, "joint goals: final value within this fraction of the tolerance"),
+        Param("max_iterations", "int", d.max_iterations, "SQP convexifications per solve (REFERENCE: 100)"),
+        Param("time_limit", "float", d.time_limit, "seconds per SQP solve (the action's time budget caps it)"),
+        Param("retries", "int", d.retries, "attempts per action, later ones from a perturbed initialisation (REFERENCE: 5)"),
+        Param("retry_perturbation", "float", d.retry_perturbation, "amplitude of a retry's smooth random bump (m, rad)"),
+        Param("refine_passes", "int", d.refine_passes, "re-solves after adding samples where the dense check collides"),
+        Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance"),
+        Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)"),
+        Param("penalty_initial", "float", d.penalty_initial, "initial l1 penalty coefficient (REFERENCE: 10)"),
+    )
+
+
+@hookimpl
+def smmp_motion_backends():
+    return [Component("motion_backend", "trajopt", _factory, params(),
+                      summary="TrajOpt-style SQP over the AKR waypoints (OSQP, l1 penalties, trust region)")]
