@@ -1,0 +1,1 @@
+"""OMPL plugin: the ``rrt-connect`` motion backend and the ``rrtc`` method (SMMP+RC)."""
