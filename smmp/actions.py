@@ -106,12 +106,14 @@ class ActionProblem:
     target_xy: np.ndarray
     fixed: dict[int, float]
     weights: np.ndarray
+    seed_reach: tuple[float, float] = SEED_REACH  # IK base seeds in this annulus around target_xy
 
 
 def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings: PlanningSettings,
                          seed: int = 0) -> ActionProblem:
     robot = problem.robot
     obj = problem.object(spec.object)
+    seed_reach = SEED_REACH
     if spec.verb == "pick-akr":
         if world.held is not None:
             raise SmmpError(f"{spec}: the gripper already holds {world.held.object!r}")
@@ -146,13 +148,18 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
             goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
             fixed = {}
             target_xy = g.pose[:2, 3]
+            # a tool's goal link is away from the hand: seed the base that much further out
+            poses = object_link_poses(problem, world, spec.object)
+            extra = float(np.linalg.norm(poses[g.link][:2, 3] - poses[held.link][:2, 3]))
+            seed_reach = (SEED_REACH[0], SEED_REACH[1] + extra)
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
     mp = MotionProblem(action=str(spec), akr=akr, q_start=q_start, goal=goal,
                        safety_distance=settings.safety_distance, time_budget=settings.time_budget,
                        grid=base_grid(problem, static), seed=seed, base_region=base_region(obj, spec))
-    return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights)
+    return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights,
+                         seed_reach)
 
 
 def base_region(obj, spec: ActionSpec):

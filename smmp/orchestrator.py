@@ -13,7 +13,7 @@ from typing import Callable
 
 import numpy as np
 
-from smmp.actions import SEED_REACH, ActionSpec, PlanningSettings, apply_action, build_action_problem
+from smmp.actions import ActionSpec, PlanningSettings, apply_action, build_action_problem
 from smmp.errors import SmmpError
 from smmp.ik import base_seeder
 from smmp.kinematics.akr import build_robot_akr
@@ -114,7 +114,7 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         mp = ap.problem
         t1 = time.perf_counter()
         rng = np.random.default_rng([seed, i])
-        seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, SEED_REACH, ap.fixed, free_xy=_free(mp.grid))
+        seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_xy=_free(mp.grid))
         request = GoalRequest(mp, seeder, rng, ap.weights, Deadline(settings.time_budget))
         mp.q_goal = refiner.select_goal(request)
         t2 = time.perf_counter()
