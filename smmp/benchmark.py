@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import statistics
 import sys
 import time
@@ -161,6 +162,18 @@ def _p90(xs):
     return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
 
 
+def failure_kind(reason: str) -> str:
+    """A short label for a plan's failure reason: the action verb and the reason's head,
+    e.g. ``place-akr: no solution within`` or ``pick-akr: collision``."""
+    if "task planning" in reason:
+        return "task planning"
+    action, sep, rest = reason.partition("): ")
+    verb = action.split("(")[0] if sep else ""
+    text = rest if sep else reason
+    head = re.split(r"[:(0-9]", text, maxsplit=1)[0].strip() or "unknown"
+    return f"{verb}: {head}" if verb else head
+
+
 def summarise(rows: list[dict]) -> list[dict]:
     """One row per (problem, method): success rate and medians (efforts over successes)."""
     groups: dict[tuple[str, str], list[dict]] = {}
@@ -173,8 +186,7 @@ def summarise(rows: list[dict]) -> list[dict]:
         reasons: dict[str, int] = {}
         for r in rs:
             if not r["success"]:
-                key = r["failure_reason"].split(":")[1].strip() if ":" in r["failure_reason"] else r["failure_reason"]
-                key = key.split(" ")[0] if key else "unknown"
+                key = failure_kind(r["failure_reason"])
                 reasons[key] = reasons.get(key, 0) + 1
         out.append({
             "problem": problem, "method": method, "trials": len(rs), "successes": len(ok),

@@ -63,3 +63,11 @@ def test_compare_keeps_trials_on_disk_and_resumes(tmp_path):
     status, stdout2, stderr2 = run_cli(*argv)  # nothing left to run
     assert status == 0 and "resuming: 1 trials already" in stderr2
     assert len((out / "trials.jsonl").read_text().splitlines()) == 1
+
+
+def test_failure_labels_name_the_action_and_the_kind_of_failure():
+    from smmp.benchmark import failure_kind
+
+    assert failure_kind("place-akr(door, opened): no solution within 29.0 s (OMPL: x)") == "place-akr: no solution within"
+    assert failure_kind("pick-akr(door, handle): collision: base_link vs wall at waypoint 3.20") == "pick-akr: collision"
+    assert failure_kind("problems/x/problem.pddl: task planning unsolvable: no plan") == "task planning"
