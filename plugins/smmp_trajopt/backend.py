@@ -16,9 +16,16 @@ The problem handed to :func:`smmp_trajopt.sqp.solve_sqp` is
   pairs (obstacle and self) within ``d_safe + collision_margin`` at every free waypoint;
   unused slots are zero rows with value −1;
 * ``collision_between`` (same, between waypoints): the same K slots at points
-  ``(1 − a) q_t + a q_{t+1}`` of every segment (``segment_samples`` fractions, evenly
-  spaced), whose Jacobian splits as ``(1 − a) ∂sd`` / ``a ∂sd`` over the two waypoints —
-  a discrete stand-in for TrajOpt's swept-volume ("continuous") term.
+  ``(1 − a) q_t + a q_{t+1}`` of segments, whose Jacobian splits as ``(1 − a) ∂sd`` /
+  ``a ∂sd`` over the two waypoints — a discrete stand-in for TrajOpt's swept-volume
+  ("continuous") term. ``segment_samples`` puts that many in every segment up front
+  (default 0: on door_corridor, one midpoint per segment doubled the collision queries
+  and the SQP iterations, 0.3–0.5 s → 1–2.6 s per door opening, without a success gained);
+  the dense post-check below adds them only where they are needed.
+
+QPs are solved by PIQP by default (``qp_solver``; OSQP's ADMM needed ~1000 iterations on
+these LP-like l1 QPs, see ``sqp._PIQPQP``). The initial trajectory of an action with a
+chain constraint is first projected onto the chain manifold (``project_initial``).
 
 After each SQP solve the waypoints are polished onto the chain manifold (and the final one
 onto the goal) with a few min-norm Gauss–Newton steps, then the trajectory is checked
@@ -80,6 +87,7 @@ class TrajOptSettings:
     time_limit: float = 80.0  # per SQP solve (the problem's budget caps it)
     retries: int = 5  # attempts in all (REFERENCE: 5 per action)
     retry_perturbation: float = 0.3  # amplitude (m / rad) of the smooth bump of a retry
+    structured_retries: bool = False  # attempts 2 and 3: yaw and arm turn late / early (no gain measured on door)
     project_initial: bool = True  # put the initial trajectory on the chain manifold first
     refine_passes: int = 3  # re-solves after adding samples where the dense check collides
     constraint_tolerance: float = 5e-3  # REFERENCE; the polish step then tightens the chain
@@ -378,6 +386,32 @@ def _resolution(problem: MotionProblem) -> float:
     return min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
 
 
+def retime(W: np.ndarray, dofs, schedule: np.ndarray) -> np.ndarray:
+    """``W`` with the given DoFs moved from start to end along ``schedule`` (0 → 1)."""
+    out = W.copy()
+    d = list(dofs)
+    out[:, d] = W[0, d][None] + schedule[:, None] * (W[-1, d] - W[0, d])[None]
+    return out
+
+
+def retry_start(W0: np.ndarray, attempt: int, problem: MotionProblem, rng, scale) -> np.ndarray:
+    """Initial trajectory of attempt ``attempt``: the initialiser's, then the base yaw and the
+    arm turning late (after the base has travelled, e.g. through a doorway), then early,
+    then smooth random bumps (``smooth_bump``)."""
+    T = len(W0)
+    u = np.linspace(0.0, 1.0, T)
+    akr = problem.akr
+    turning = [*akr.base_dofs[2:], *akr.arm_dofs]
+    if attempt == 0:
+        return W0
+    if attempt == 1:
+        return retime(W0, turning, np.clip(2 * u - 1, 0, 1) ** 2 * (3 - 2 * np.clip(2 * u - 1, 0, 1)))
+    if attempt == 2:
+        v = np.clip(2 * u, 0, 1)
+        return retime(W0, turning, v * v * (3 - 2 * v))
+    return W0 + smooth_bump(rng, T, scale)
+
+
 def smooth_bump(rng: np.random.Generator, T: int, scale: np.ndarray) -> np.ndarray:
     """A random perturbation that vanishes at both ends: one sine arch per DoF."""
     s = np.sin(np.pi * np.linspace(0.0, 1.0, T))[:, None]
@@ -459,7 +493,8 @@ class TrajOptBackend:
         for attempt in range(max(1, s.retries)):
             if deadline.expired():
                 break
-            x0 = W0 if attempt == 0 else W0 + smooth_bump(rng, s.waypoints, scale)
+            x0 = retry_start(W0, attempt, problem, rng, scale) if s.structured_retries else (
+                W0 if attempt == 0 else W0 + smooth_bump(rng, s.waypoints, scale))
             x0 = np.clip(x0, problem.akr.compiled.lower, problem.akr.compiled.upper)
             x0[0] = problem.q_start
             if s.project_initial:
