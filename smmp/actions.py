@@ -10,6 +10,7 @@ end of a trajectory.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -91,6 +92,21 @@ def base_grid(problem, static):
     return OccupancyGrid.from_predicate((arena.x[0], arena.y[0]), (arena.x[1], arena.y[1]), pred, GRID_RESOLUTION)
 
 
+def base_pose_checker(problem, static, clearance: float = 0.0):
+    """``free(x, y, yaw) -> bool``: the base's own box footprint clear of every obstacle
+    footprint (2-D, exact for the box at that yaw) by ``clearance``."""
+    from smmp.basegrid import Box2D, blocked_predicate
+
+    obstacles = footprint_obstacles(static, _base_top(problem.robot))
+    half = tuple(problem.robot.footprint)
+
+    def free(x: float, y: float, yaw: float) -> bool:
+        pred = blocked_predicate(obstacles, footprint=Box2D((0.0, 0.0), half, float(yaw)), inflation=clearance)
+        return not bool(pred(np.array([[x, y]]))[0])
+
+    return free
+
+
 def _robot_values(akr, q) -> dict[str, float]:
     names = akr.compiled.joint_names
     idx = list(akr.base_dofs) + list(akr.arm_dofs)
@@ -107,6 +123,7 @@ class ActionProblem:
     fixed: dict[int, float]
     weights: np.ndarray
     seed_reach: tuple[float, float] = SEED_REACH  # IK base seeds in this annulus around target_xy
+    base_free: Callable[[float, float, float], bool] | None = None  # footprint test for IK seeds
 
 
 def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings: PlanningSettings,
@@ -159,7 +176,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
                        safety_distance=settings.safety_distance, time_budget=settings.time_budget,
                        grid=base_grid(problem, static), seed=seed, base_region=base_region(obj, spec))
     return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights,
-                         seed_reach)
+                         seed_reach, base_pose_checker(problem, static))
 
 
 def base_region(obj, spec: ActionSpec):

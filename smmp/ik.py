@@ -26,6 +26,7 @@ class IKSettings:
     chain_tol: float = 1e-3  # below the validator's tolerance, so goals validate
     goal_margin: float = 0.5  # solutions must reach the goal within this fraction of its tolerance
     collision_weight: float = 1.0  # of the hinge rows pushing close pairs apart
+    stall_iterations: int = 12  # give up after this many iterations without 1% progress
 
 
 def _stacked(akr, q, goal):
@@ -58,8 +59,16 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
     tight = _tight(goal, settings.goal_margin)
     avoiding = False
+    best, since = np.inf, 0
     for _ in range(settings.max_iterations):
         r, J = _stacked(akr, q, goal)
+        norm = float(np.linalg.norm(r))
+        if norm < 0.99 * best:
+            best, since = norm, 0
+        else:
+            since += 1
+            if since >= settings.stall_iterations:
+                break  # no progress: a local minimum away from the goal
         clear = True
         if collision_margin is not None and (avoiding or _converged(akr, q, tight, settings)):
             avoiding = True  # collisions are only pushed apart near a solution: cheaper
@@ -86,11 +95,13 @@ def _converged(akr, q, goal, settings) -> bool:
 
 
 def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
-                fixed: dict[int, float] | None = None, free_xy: Callable[[np.ndarray], bool] | None = None,
+                fixed: dict[int, float] | None = None,
+                free_pose: Callable[[float, float, float], bool] | None = None,
                 arm_spread: float | None = 0.3, tries: int = 100) -> Callable[[np.random.Generator], np.ndarray]:
-    """IK seeds: the base uniformly in an annulus around ``target_xy`` (on a cell
-    ``free_xy`` accepts, when given), facing anywhere; the arm at ``q_ref`` plus normal
-    noise of ``arm_spread`` rad (uniform within limits when None); ``fixed`` joints set."""
+    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
+    pose ``free_pose`` accepts, when given: up to ``tries`` draws); the arm at ``q_ref``
+    plus normal noise of ``arm_spread`` rad (uniform within limits when None); ``fixed``
+    joints (index -> value) set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
     bx, by = akr.base_dofs[0], akr.base_dofs[1]
     byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
@@ -102,11 +113,12 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
         for _ in range(tries):
             r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
             xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
-            if free_xy is None or free_xy(xy):
+            yaw = rng.uniform(-np.pi, np.pi)
+            if free_pose is None or free_pose(xy[0], xy[1], yaw):
                 break
         q[bx], q[by] = xy
         if byaw is not None:
-            q[byaw] = rng.uniform(-np.pi, np.pi)
+            q[byaw] = yaw
         if arm_spread is None:
             q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
         else:

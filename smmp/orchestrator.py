@@ -94,10 +94,26 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
     raise SmmpError(f"{problem.scene_file}: start: no collision-free base pose found in {START_TRIES} samples")
 
 
-def _free(grid):
-    if grid is None:
-        return None
-    return lambda xy: bool(grid.is_free(np.asarray(xy)[None])[0])
+def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState, seed: int,
+                   settings: PlanningSettings, deadline: Deadline, depth: int = 0):
+    """The motion problem of action ``i`` in ``world`` and the refiner's request for it.
+
+    ``request.next_request(q)`` builds (lazily) the request of action ``i + 1`` in the world
+    that ending action ``i`` at ``q`` leads to; look-ahead requests draw their own seeded
+    random numbers, so looking ahead never changes what the current action samples.
+    """
+    ap = build_action_problem(problem, world, actions[i], settings, seed=seed * 1000 + i)
+    mp = ap.problem
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free)
+
+    def next_request(q: np.ndarray):
+        if i + 1 >= len(actions):
+            return None
+        after = apply_action(problem, world, ap, q)
+        return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1)[1]
+
+    rng = np.random.default_rng([seed, i, depth])
+    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request)
 
 
 def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: WorldState, seed: int,
@@ -110,12 +126,9 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         t0 = time.perf_counter()
         if progress:
             progress(f"[{i + 1}/{len(actions)}] {spec}")
-        ap = build_action_problem(problem, world, spec, settings, seed=seed * 1000 + i)
+        ap, request = action_request(problem, actions, i, world, seed, settings, Deadline(settings.time_budget))
         mp = ap.problem
         t1 = time.perf_counter()
-        rng = np.random.default_rng([seed, i])
-        seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_xy=_free(mp.grid))
-        request = GoalRequest(mp, seeder, rng, ap.weights, Deadline(settings.time_budget))
         mp.q_goal = refiner.select_goal(request)
         t2 = time.perf_counter()
         step = StepRecord(str(spec), False)

@@ -15,6 +15,7 @@ from typing import Callable, Optional, Protocol
 import numpy as np
 
 from smmp.ik import IKSettings, sample_goal_configurations
+from smmp.kinematics.collision import close_pairs
 from smmp.motion import Deadline, MotionProblem
 
 
@@ -33,15 +34,33 @@ class Refiner(Protocol):
         """A goal configuration for ``request.problem`` or None when none was found."""
 
 
-def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: float) -> list[np.ndarray]:
-    """Valid (in-limit, in-tolerance, collision-free) goals whose base the grid can reach."""
+def base_link(akr) -> str:
+    """The robot link carried by the virtual base (the mobile base body)."""
+    return akr.tree.joints[akr.base_joint_names[-1]].child
+
+
+def base_clear(akr, q: np.ndarray, clearance: float) -> bool:
+    """The base body at least ``clearance`` from every static obstacle (room to manoeuvre)."""
+    if clearance <= 0:
+        return True
+    c = akr.compiled
+    body, statics = base_link(akr), set(c.static_names)
+    res = close_pairs(c, q, clearance)
+    return not any(body in pair and (pair[0] in statics or pair[1] in statics)
+                   for pair in (c.pair_names[k] for k in res.pair_ids))
+
+
+def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: float,
+                    base_clearance: float = 0.0) -> list[np.ndarray]:
+    """Valid (in-limit, in-tolerance, collision-free) goals whose base the grid can reach
+    and whose base body keeps ``base_clearance`` from obstacles."""
     problem = request.problem
     akr = problem.akr
     start_xy = problem.q_start[akr.base_dofs[:2]]
     grid = problem.grid
 
     def reachable(q: np.ndarray) -> bool:
-        return grid is None or grid.reachable(start_xy, q[akr.base_dofs[:2]])
+        return (grid is None or grid.reachable(start_xy, q[akr.base_dofs[:2]])) and base_clear(akr, q, base_clearance)
 
     found, _ = sample_goal_configurations(
         akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from smmp.actions import SEED_REACH, PlanningSettings, apply_action, build_action_problem, parse_action
+from smmp.actions import PlanningSettings, apply_action, build_action_problem, parse_action
 from smmp.ik import base_seeder, sample_goal_configurations
 from smmp.kinematics.tree import Box
 from smmp.orchestrator import sample_start
@@ -29,16 +29,12 @@ def problem(request):
     return load_problem(PROBLEMS / request.param)
 
 
-def _grid_free(grid):
-    return lambda xy: bool(grid.is_free(np.asarray(xy)[None])[0])
-
-
 def _ik_goal(problem, world, spec, seed):
     """A seeded, collision-free, grid-reachable IK goal of ``spec`` (as the orchestrator asks)."""
     ap = build_action_problem(problem, world, spec, PlanningSettings(), seed=seed)
     mp = ap.problem
     start_xy = mp.q_start[mp.akr.base_dofs[:2]]
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, SEED_REACH, ap.fixed, free_xy=_grid_free(mp.grid))
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free)
     found, _ = sample_goal_configurations(
         mp.akr, mp.goal, seeder, np.random.default_rng(seed), max_solutions=1, max_tries=100,
         collision_margin=0.02, accept=lambda q: mp.grid.reachable(start_xy, q[mp.akr.base_dofs[:2]]))
@@ -155,11 +151,12 @@ def _straight_legs(problem, seed):
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_obstacles_stand_between_start_stick_and_target(seed):
     """Scene 1: nothing in the way of the straight paths start -> stick -> target but the
-    stick's own stand (the base may pass close to it when it picks from the far side);
+    stick's own stand and the target's post (the base may pass close to it when it picks from the far side);
     scene 2: a small block on each of them; scene 3: the large block across the first one."""
     p1, p2, p3 = (load_problem(PROBLEMS / name) for name in SCENES)
     s, pick, place = _straight_legs(p1, seed)
-    assert _blocked_by(p1, s, pick) <= {"stick_stand"} and _blocked_by(p1, pick, place) <= {"stick_stand"}
+    # (the place goal may stand on the far side of the target's own post)
+    assert _blocked_by(p1, s, pick) <= {"stick_stand"} and _blocked_by(p1, pick, place) <= {"stick_stand", "target_cube"}
     s, pick, place = _straight_legs(p2, seed)
     assert "block_a" in _blocked_by(p2, s, pick) and "block_b" in _blocked_by(p2, pick, place)
     s, pick, _ = _straight_legs(p3, seed)

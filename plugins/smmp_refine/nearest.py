@@ -14,13 +14,14 @@ from smmp.refine import GoalRequest, candidate_goals
 
 
 class NearestGoal:
-    def __init__(self, candidates: int, max_tries: int, collision_margin: float):
+    def __init__(self, candidates: int, max_tries: int, collision_margin: float, base_clearance: float):
         self.candidates = candidates
         self.max_tries = max_tries
         self.collision_margin = collision_margin
+        self.base_clearance = base_clearance
 
     def select_goal(self, request: GoalRequest) -> np.ndarray | None:
-        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin)
+        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
         if not found:
             return None
         q0 = request.problem.q_start

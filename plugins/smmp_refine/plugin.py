@@ -4,6 +4,7 @@ from smmp.components import Component, Param
 from smmp.hookspecs import hookimpl
 
 from smmp_refine.nearest import NearestGoal
+from smmp_refine.window import WindowRefiner
 
 
 @hookimpl
@@ -13,5 +14,14 @@ def smmp_refiners():
             Param("candidates", "int", 8, "valid IK goals to sample before choosing"),
             Param("max_tries", "int", 300, "IK attempts at most"),
             Param("collision_margin", "float", 0.02, "goals keep this clearance (m)"),
+            Param("base_clearance", "float", 0.0, "the base body keeps this distance from obstacles (m)"),
         ), summary="least weighted travel among sampled IK goals (no look-ahead, l=0)"),
+        Component("refiner", "window", WindowRefiner, (
+            Param("window", "int", 1, "look-ahead: following actions considered (the paper's l)"),
+            Param("candidates", "int", 8, "valid IK goals sampled per action (N_c)"),
+            Param("clusters", "int", 8, "key configurations kept per action by k-means++ (N_k)"),
+            Param("max_tries", "int", 300, "IK attempts per action at most"),
+            Param("collision_margin", "float", 0.02, "goals keep this clearance (m)"),
+            Param("base_clearance", "float", 0.0, "the base body keeps this distance from obstacles (m)"),
+        ), summary="plan refinement (Alg. 2): key configurations over a look-ahead window, least travel"),
     ]

@@ -1,0 +1,107 @@
+"""Plan refinement with look-ahead (paper Alg. 2, "Select KCS").
+
+For the current action and the next ``window`` ones, sample valid goal configurations by
+IK (Alg. 3), down-sample each set to ``clusters`` key configurations with k-means++ on the
+base pose (x, y, yaw; the member nearest each centroid represents it), keep the chains of
+key configurations whose consecutive bases the A* map connects, and return the current
+action's configuration of the chain of least weighted squared travel of base and arm.
+
+As in the paper, each look-ahead action's configurations are sampled once (here in the
+world reached through the first key configuration of the previous action), not once per
+branch: the grasp is the same in every branch, so the sets differ little, and sampling per
+branch would multiply the cost by the number of branches.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.cluster.vq import kmeans2
+
+from smmp.refine import GoalRequest, candidate_goals
+
+
+def downsample(configs: list[np.ndarray], base_dofs, k: int, rng: np.random.Generator) -> list[np.ndarray]:
+    """At most ``k`` representatives: k-means++ on the base pose, member nearest each centroid."""
+    if len(configs) <= k:
+        return list(configs)
+    X = np.array([q[base_dofs] for q in configs])
+    centroids, labels = kmeans2(X, k, minit="++", seed=rng)
+    reps = []
+    for c in range(k):
+        members = np.nonzero(labels == c)[0]
+        if len(members):
+            reps.append(configs[members[np.argmin(np.linalg.norm(X[members] - centroids[c], axis=1))]])
+    return reps
+
+
+def _robot_part(request: GoalRequest, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Base+arm values and their weights (AKRs of successive actions differ in object joints)."""
+    akr = request.problem.akr
+    idx = np.concatenate([akr.base_dofs, akr.arm_dofs])
+    return q[idx], request.weights[idx]
+
+
+def travel(req_a: GoalRequest, qa: np.ndarray, req_b: GoalRequest, qb: np.ndarray) -> float:
+    """Paper's KCS cost between consecutive key configurations: ||W (q_a - q_b)||^2."""
+    a, w = _robot_part(req_a, qa)
+    b, _ = _robot_part(req_b, qb)
+    return float(np.sum((w * (a - b)) ** 2))
+
+
+class WindowRefiner:
+    def __init__(self, window: int, candidates: int, clusters: int, max_tries: int,
+                 collision_margin: float, base_clearance: float):
+        self.window = window
+        self.candidates = candidates
+        self.clusters = clusters
+        self.max_tries = max_tries
+        self.collision_margin = collision_margin
+        self.base_clearance = base_clearance
+
+    def _layer(self, request: GoalRequest) -> list[np.ndarray]:
+        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
+        return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng)
+
+    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
+        layers = [(request, self._layer(request))]
+        if not layers[0][1]:
+            return None
+        for _ in range(self.window):
+            prev_req, prev = layers[-1]
+            if prev_req.next_request is None or request.deadline.expired():
+                break
+            nxt = prev_req.next_request(prev[0])
+            if nxt is None:
+                break
+            configs = self._layer(nxt)
+            if not configs:
+                break  # nothing to learn from further ahead
+            layers.append((nxt, configs))
+        # dynamic programming over the layers: cost of the best feasible chain ending at each config
+        start = request.problem.q_start
+        cost = [travel(request, start, request, q) for q in layers[0][1]]
+        back: list[list[int]] = []
+        for (req_a, qa_list), (req_b, qb_list) in zip(layers, layers[1:]):
+            grid, base = req_b.problem.grid, req_b.problem.akr.base_dofs[:2]
+            new_cost, new_back = [], []
+            for qb in qb_list:
+                best, arg = np.inf, -1
+                for j, qa in enumerate(qa_list):
+                    if not np.isfinite(cost[j]):
+                        continue
+                    a_base = qa[req_a.problem.akr.base_dofs[:2]]
+                    if grid is not None and not grid.reachable(a_base, qb[base]):
+                        continue
+                    c = cost[j] + travel(req_a, qa, req_b, qb)
+                    if c < best:
+                        best, arg = c, j
+                new_cost.append(best)
+                new_back.append(arg)
+            if not np.any(np.isfinite(new_cost)):
+                break  # no feasible continuation: judge by the layers so far
+            cost = new_cost
+            back.append(new_back)
+        k = int(np.argmin(cost))
+        for b in reversed(back):
+            k = b[k]
+        return layers[0][1][k]

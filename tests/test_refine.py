@@ -1,0 +1,88 @@
+"""Goal selection: the nearest-goal refiner and plan refinement with look-ahead (Alg. 2)."""
+
+import numpy as np
+import pytest
+
+from smmp.actions import PlanningSettings
+from smmp.goals import goal_reached
+from smmp.motion import Deadline
+from smmp.orchestrator import action_request
+from smmp.problem import load_problem
+from smmp.world import initial_world
+from smmp_refine.nearest import NearestGoal
+from smmp_refine.window import WindowRefiner, downsample, travel
+
+from .conftest import ROOT
+
+
+def test_downsample_keeps_members_nearest_the_centroids():
+    rng = np.random.default_rng(0)
+    # three tight clusters of base poses (x, y, yaw) + an arm joint
+    centres = np.array([[0, 0, 0], [3, 0, 1], [0, 3, -1]], float)
+    configs = [np.r_[c + rng.normal(0, 0.05, 3), rng.normal()] for c in centres for _ in range(10)]
+    reps = downsample(configs, np.array([0, 1, 2]), 3, np.random.default_rng(1))
+    assert len(reps) == 3
+    assert all(any(r is c for c in configs) for r in reps)  # representatives are real samples
+    got = sorted(tuple(np.round(r[:2])) for r in reps)
+    assert got == sorted(tuple(c[:2]) for c in centres)
+    again = downsample(configs, np.array([0, 1, 2]), 3, np.random.default_rng(1))
+    assert all(np.array_equal(a, b) for a, b in zip(reps, again))
+
+
+def test_small_sets_are_kept_whole():
+    configs = [np.zeros(4), np.ones(4)]
+    assert downsample(configs, np.array([0, 1, 2]), 5, np.random.default_rng(0)) == configs
+
+
+@pytest.fixture(scope="module")
+def door_request():
+    problem = load_problem(ROOT / "problems" / "door_corridor")
+    from smmp.actions import parse_action
+
+    actions = [parse_action(problem, "pick-akr", ("door", "handle")),
+               parse_action(problem, "place-akr", ("door", "opened"))]
+    world = initial_world(problem, (-1.0, 0.0, 0.0))
+    return problem, actions, world
+
+
+
+
+def make_request(door_request, seed=0):
+    problem, actions, world = door_request
+    return action_request(problem, actions, 0, world, seed, PlanningSettings(), Deadline(30.0))
+
+
+@pytest.mark.parametrize("refiner", [NearestGoal(6, 300, 0.02, 0.10), WindowRefiner(1, 6, 4, 300, 0.02, 0.10)])
+def test_refiners_return_a_valid_reachable_goal(door_request, refiner):
+    ap, request = make_request(door_request)
+    mp = ap.problem
+    q = refiner.select_goal(request)
+    assert q is not None
+    assert goal_reached(mp.akr, q, mp.goal)
+    assert not mp.akr.compiled.in_collision(q, 0.02)
+    assert mp.grid.reachable(mp.q_start[:2], q[:2])
+
+
+def test_look_ahead_builds_the_next_action_in_the_world_the_goal_leads_to(door_request):
+    ap, request = make_request(door_request)
+    q = NearestGoal(4, 300, 0.02, 0.10).select_goal(request)
+    nxt = request.next_request(q)
+    assert nxt.problem.action == "place-akr(door, opened)"
+    assert np.allclose(nxt.problem.q_start[:9], q)  # the place starts where the pick ended
+    assert abs(nxt.problem.akr.chain_residual(nxt.problem.q_start)).max() < 1e-2
+    assert nxt.next_request(nxt.problem.q_start) is None  # end of the plan
+
+
+def test_window_refiner_is_deterministic_by_seed(door_request):
+    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    a = ref.select_goal(make_request(door_request, seed=5)[1])
+    b = ref.select_goal(make_request(door_request, seed=5)[1])
+    assert np.array_equal(a, b)
+
+
+def test_travel_counts_base_and_arm_only(door_request):
+    ap, request = make_request(door_request)
+    q = request.problem.q_start
+    moved = q.copy()
+    moved[0] += 1.0  # base x by 1 m, weight 2 -> cost 4
+    assert travel(request, q, request, moved) == pytest.approx(4.0)
