@@ -45,6 +45,8 @@ class PlanningSettings:
     safety_distance: float = 0.03
     time_budget: float = 30.0  # per action, seconds
     contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
+    goal_tries: int = 2  # goal configurations tried per action, best first (paper: retries per action)
+    backtracks: int = 1  # times per plan a failed action may send the previous one to its next goal
 
 
 def parse_action(problem, verb: str, args) -> ActionSpec:
@@ -124,6 +126,7 @@ class ActionProblem:
     weights: np.ndarray
     seed_reach: tuple[float, float] = SEED_REACH  # IK base seeds in this annulus around target_xy
     base_free: Callable[[float, float, float], bool] | None = None  # footprint test for IK seeds
+    carried_base: tuple[float, float, float] | None = None  # base pose moved rigidly with the grasped link
 
 
 def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings: PlanningSettings,
@@ -131,6 +134,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
     robot = problem.robot
     obj = problem.object(spec.object)
     seed_reach = SEED_REACH
+    carried = None
     if spec.verb == "pick-akr":
         if world.held is not None:
             raise SmmpError(f"{spec}: the gripper already holds {world.held.object!r}")
@@ -161,6 +165,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
             goal = JointGoal(tuple(g.joints), tuple(g.joints.values()), g.tolerance)
             fixed = {names.index(j): v for j, v in g.joints.items()}
             target_xy = _grasped_at(problem, world, spec.object, held.link, g.joints)
+            carried = _carried_base(problem, world, spec.object, held.link, g.joints)
         else:
             goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
             fixed = {}
@@ -176,7 +181,7 @@ def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings:
                        safety_distance=settings.safety_distance, time_budget=settings.time_budget,
                        grid=base_grid(problem, static), seed=seed, base_region=base_region(obj, spec))
     return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights,
-                         seed_reach, base_pose_checker(problem, static))
+                         seed_reach, base_pose_checker(problem, static), carried)
 
 
 def base_region(obj, spec: ActionSpec):
@@ -188,6 +193,19 @@ def base_region(obj, spec: ActionSpec):
         if r.goal == spec.param:
             return r
     return obj.regions.get("final")
+
+
+def _carried_base(problem, world, name, link, joints) -> tuple[float, float, float]:
+    """Where the base would be if it moved rigidly with the grasped link from its current
+    pose to its pose at the goal joint values: the chain holds there (an IK seed)."""
+    w = world.copy()
+    now = object_link_poses(problem, w, name)[link]
+    w.object_joints[name].update(joints)
+    delta = object_link_poses(problem, w, name)[link] @ se3.inv(now)
+    base = problem.robot.base_pose({k: world.robot[k] for k in problem.robot.base_joints if k in world.robot})
+    moved = delta @ base
+    yaw = float(np.arctan2(moved[1, 0], moved[0, 0]))
+    return float(moved[0, 3]), float(moved[1, 3]), yaw
 
 
 def _grasped_at(problem, world, name, link, joints) -> np.ndarray:

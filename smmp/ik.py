@@ -97,23 +97,32 @@ def _converged(akr, q, goal, settings) -> bool:
 def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 fixed: dict[int, float] | None = None,
                 free_pose: Callable[[float, float, float], bool] | None = None,
-                arm_spread: float | None = 0.3, tries: int = 100) -> Callable[[np.random.Generator], np.ndarray]:
-    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
-    pose ``free_pose`` accepts, when given: up to ``tries`` draws); the arm at ``q_ref``
-    plus normal noise of ``arm_spread`` rad (uniform within limits when None); ``fixed``
-    joints (index -> value) set."""
+                arm_spread: float | None = 0.3, tries: int = 100,
+                near: tuple[float, float, float] | None = None,
+                near_spread: tuple[float, float] = (0.3, 0.6)) -> Callable[[np.random.Generator], np.ndarray]:
+    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere, or
+    (half of the seeds, when ``near`` is given) normally spread around the base pose
+    ``near``; in either case a pose ``free_pose`` accepts, when given (up to ``tries``
+    draws). The arm at ``q_ref`` plus normal noise of ``arm_spread`` rad (uniform within
+    limits when None); ``fixed`` joints (index -> value) set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
     bx, by = akr.base_dofs[0], akr.base_dofs[1]
     byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
 
+    def draw(rng: np.random.Generator):
+        if near is not None and rng.random() < 0.5:  # around the carried-along base pose
+            xy = np.asarray(near[:2]) + rng.normal(0.0, near_spread[0], 2)
+            return xy, float(np.clip(near[2] + rng.normal(0.0, near_spread[1]), -np.pi, np.pi))
+        r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
+        xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
+        return xy, rng.uniform(-np.pi, np.pi)
+
     def seed(rng: np.random.Generator) -> np.ndarray:
         q = np.array(q_ref, dtype=float)
         for _ in range(tries):
-            r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
-            xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
-            yaw = rng.uniform(-np.pi, np.pi)
+            xy, yaw = draw(rng)
             if free_pose is None or free_pose(xy[0], xy[1], yaw):
                 break
         q[bx], q[by] = xy

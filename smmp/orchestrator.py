@@ -104,7 +104,8 @@ def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState
     """
     ap = build_action_problem(problem, world, actions[i], settings, seed=seed * 1000 + i)
     mp = ap.problem
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free)
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free,
+                         near=ap.carried_base)
 
     def next_request(q: np.ndarray):
         if i + 1 >= len(actions):
@@ -116,47 +117,82 @@ def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState
     return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request)
 
 
+def _attempt(problem, ap, backend, initialiser, q_goal) -> tuple[StepRecord, object]:
+    """Plan and validate one action towards ``q_goal``."""
+    mp = ap.problem
+    mp.q_goal = q_goal
+    t0 = time.perf_counter()
+    result = backend.solve(mp, initialiser)
+    t1 = time.perf_counter()
+    check = validate(mp, result.trajectory)
+    t2 = time.perf_counter()
+    step = StepRecord(str(ap.spec), check.success, timings={"motion_s": t1 - t0, "validate_s": t2 - t1})
+    step.trajectory = result.trajectory
+    step.info = {"backend": {"success": result.success, "reason": result.reason,
+                             "iterations": result.iterations, **result.info},
+                 "validation": check.checks}
+    if result.trajectory is not None:
+        W = result.trajectory.waypoints
+        step.base_effort_m = base_effort(W, np.asarray(mp.akr.base_dofs[:2]))
+        step.arm_effort_rad = arm_effort(W, np.asarray(mp.akr.arm_dofs))
+    if not check.success:
+        step.failure_reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
+    return step, result
+
+
 def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: WorldState, seed: int,
                  settings: PlanningSettings, progress: Callable[[str], None] | None = None) -> list[StepRecord]:
+    """Plan the actions in order. When an action's motion fails, its next-ranked goals are
+    tried (``settings.goal_tries`` in all); when none works, the previous action is
+    re-planned to its next goal (at most ``settings.backtracks`` times per plan)."""
     refiner = stack.create(registry, "refiner")
     initialiser = stack.create(registry, "initialiser")
     backend = stack.create(registry, "motion_backend")
+    deadline = Deadline(settings.time_budget * max(1, len(actions)))
+    worlds = [world]
     steps: list[StepRecord] = []
-    for i, spec in enumerate(actions):
-        t0 = time.perf_counter()
+    pending: dict[int, list] = {}  # action index -> goals not tried yet
+    spent: dict[int, dict] = {}  # action index -> accumulated timings of every attempt
+    backtracks = 0
+    i = 0
+    while i < len(actions):
         if progress:
-            progress(f"[{i + 1}/{len(actions)}] {spec}")
-        ap, request = action_request(problem, actions, i, world, seed, settings, Deadline(settings.time_budget))
-        mp = ap.problem
+            progress(f"[{i + 1}/{len(actions)}] {actions[i]}")
+        t0 = time.perf_counter()
+        ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
-        mp.q_goal = refiner.select_goal(request)
+        if i not in pending:
+            pending[i] = list(refiner.select_goals(request))[: settings.goal_tries]
         t2 = time.perf_counter()
-        step = StepRecord(str(spec), False)
-        if mp.q_goal is None:
-            step.failure_reason = "no IK goal: no valid goal configuration found"
-            step.timings = {"build_s": t1 - t0, "refine_s": t2 - t1, "motion_s": 0.0, "validate_s": 0.0}
-            steps.append(step)
-            break
-        result = backend.solve(mp, initialiser)
-        t3 = time.perf_counter()
-        check = validate(mp, result.trajectory)
-        t4 = time.perf_counter()
-        step.timings = {"build_s": t1 - t0, "refine_s": t2 - t1, "motion_s": t3 - t2, "validate_s": t4 - t3}
-        step.trajectory = result.trajectory
-        step.info = {"backend": {"success": result.success, "reason": result.reason,
-                                 "iterations": result.iterations, **result.info},
-                     "validation": check.checks}
-        if result.trajectory is not None:
-            W = result.trajectory.waypoints
-            step.base_effort_m = base_effort(W, np.asarray(mp.akr.base_dofs[:2]))
-            step.arm_effort_rad = arm_effort(W, np.asarray(mp.akr.arm_dofs))
-        step.success = check.success
-        if not check.success:
-            step.failure_reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
+        acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
+        acc["build_s"] += t1 - t0
+        acc["refine_s"] += t2 - t1
+        step, result, tried = None, None, 0
+        while pending[i] and not deadline.expired():
+            tried += 1
+            step, result = _attempt(problem, ap, backend, initialiser, pending[i].pop(0))
+            acc["motion_s"] += step.timings["motion_s"]
+            acc["validate_s"] += step.timings["validate_s"]
+            if step.success:
+                break
+        if step is None:
+            step = StepRecord(str(actions[i]), False, "no IK goal: no valid goal configuration found")
+        step.timings = dict(acc)
+        step.info["goals_tried"] = tried
+        step.info["backtracks"] = backtracks
+        del steps[i:]
         steps.append(step)
-        if not step.success:
-            break
-        world = apply_action(problem, world, ap, result.trajectory.waypoints[-1])
+        if step.success:
+            del worlds[i + 1:]
+            worlds.append(apply_action(problem, worlds[i], ap, result.trajectory.waypoints[-1]))
+            i += 1
+            continue
+        if i > 0 and backtracks < settings.backtracks and pending.get(i - 1) and not deadline.expired():
+            backtracks += 1  # the previous action ends elsewhere; this one is sampled afresh
+            pending.pop(i, None)
+            i -= 1
+            continue
+        break
     return steps
 
 

@@ -30,8 +30,11 @@ class GoalRequest:
 
 
 class Refiner(Protocol):
-    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
-        """A goal configuration for ``request.problem`` or None when none was found."""
+    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
+        """Goal configurations for ``request.problem``, best first (empty: none found).
+
+        The orchestrator plans to the first and falls back to the next ones when motion
+        planning fails (``PlanningSettings.goal_tries``)."""
 
 
 def base_link(akr) -> str:

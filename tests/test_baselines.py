@@ -132,13 +132,14 @@ def test_region_refiner_samples_base_goals_inside_the_reach_region(door):
         q = refiner.seed(request, request.rng)
         assert region.contains(*q[mp.akr.base_dofs])
     request = GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))
-    q = refiner.select_goal(request)
-    assert q is not None and region.contains(*q[mp.akr.base_dofs])
+    goals = refiner.select_goals(request)
+    assert goals and all(region.contains(*g[mp.akr.base_dofs]) for g in goals)
+    q = goals[0]
     from smmp.goals import goal_reached
 
     assert goal_reached(mp.akr, q, mp.goal) and not mp.akr.compiled.in_collision(q)
-    again = RegionGoal(max_solutions=3, max_tries=300).select_goal(
-        GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0)))
+    again = RegionGoal(max_solutions=3, max_tries=300).select_goals(
+        GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0)))[0]
     np.testing.assert_array_equal(q, again)
 
 

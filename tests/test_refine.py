@@ -56,16 +56,17 @@ def make_request(door_request, seed=0):
 def test_refiners_return_a_valid_reachable_goal(door_request, refiner):
     ap, request = make_request(door_request)
     mp = ap.problem
-    q = refiner.select_goal(request)
-    assert q is not None
-    assert goal_reached(mp.akr, q, mp.goal)
-    assert not mp.akr.compiled.in_collision(q, 0.02)
-    assert mp.grid.reachable(mp.q_start[:2], q[:2])
+    goals = refiner.select_goals(request)
+    assert goals
+    for q in goals:
+        assert goal_reached(mp.akr, q, mp.goal)
+        assert not mp.akr.compiled.in_collision(q, 0.02)
+        assert mp.grid.reachable(mp.q_start[:2], q[:2])
 
 
 def test_look_ahead_builds_the_next_action_in_the_world_the_goal_leads_to(door_request):
     ap, request = make_request(door_request)
-    q = NearestGoal(4, 300, 0.02, 0.10).select_goal(request)
+    q = NearestGoal(4, 300, 0.02, 0.10).select_goals(request)[0]
     nxt = request.next_request(q)
     assert nxt.problem.action == "place-akr(door, opened)"
     assert np.allclose(nxt.problem.q_start[:9], q)  # the place starts where the pick ended
@@ -75,9 +76,18 @@ def test_look_ahead_builds_the_next_action_in_the_world_the_goal_leads_to(door_r
 
 def test_window_refiner_is_deterministic_by_seed(door_request):
     ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
-    a = ref.select_goal(make_request(door_request, seed=5)[1])
-    b = ref.select_goal(make_request(door_request, seed=5)[1])
-    assert np.array_equal(a, b)
+    a = ref.select_goals(make_request(door_request, seed=5)[1])
+    b = ref.select_goals(make_request(door_request, seed=5)[1])
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def test_nearest_ranks_goals_by_weighted_travel(door_request):
+    from smmp.ik import weighted_distance
+
+    _, request = make_request(door_request)
+    goals = NearestGoal(5, 300, 0.02, 0.0).select_goals(request)
+    costs = [weighted_distance(request.problem.q_start, q, request.weights) for q in goals]
+    assert costs == sorted(costs)
 
 
 def test_travel_counts_base_and_arm_only(door_request):

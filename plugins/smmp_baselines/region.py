@@ -59,7 +59,7 @@ class RegionGoal:
                 q[names.index(j)] = v
         return q
 
-    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
+    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
         problem = request.problem
         akr = problem.akr
         region = problem.base_region
@@ -75,7 +75,7 @@ class RegionGoal:
         grid = problem.grid
         start_xy = problem.q_start[akr.base_dofs[:2]]
         rng = request.rng
-        best, best_cost, found, tries = None, np.inf, 0, 0
+        ranked, found, tries = [], 0, 0
         while found < self.max_solutions and tries < self.max_tries and not request.deadline.expired():
             tries += 1
             q0 = self.seed(request, rng)
@@ -92,7 +92,6 @@ class RegionGoal:
             found += 1
             cost = float(np.linalg.norm(q[akr.base_dofs] - q0[akr.base_dofs])) + \
                 TIE_WEIGHT * weighted_distance(problem.q_start, q, request.weights)
-            if cost < best_cost:
-                best, best_cost = q, cost
+            ranked.append((cost, tries, q))
         self.last_info = {"solutions": found, "tries": tries}
-        return best
+        return [q for _, _, q in sorted(ranked, key=lambda t: t[:2])]

@@ -20,10 +20,8 @@ class NearestGoal:
         self.collision_margin = collision_margin
         self.base_clearance = base_clearance
 
-    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
+    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
-        if not found:
-            return None
         q0 = request.problem.q_start
         costs = [weighted_distance(q0, q, request.weights) for q in found]
-        return found[int(np.argmin(costs))]
+        return [found[k] for k in np.argsort(costs, kind="stable")]

@@ -62,10 +62,10 @@ class WindowRefiner:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
         return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng)
 
-    def select_goal(self, request: GoalRequest) -> np.ndarray | None:
+    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
         layers = [(request, self._layer(request))]
         if not layers[0][1]:
-            return None
+            return []
         for _ in range(self.window):
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():
@@ -101,7 +101,13 @@ class WindowRefiner:
                 break  # no feasible continuation: judge by the layers so far
             cost = new_cost
             back.append(new_back)
-        k = int(np.argmin(cost))
-        for b in reversed(back):
-            k = b[k]
-        return layers[0][1][k]
+        # rank the current action's key configurations by the best chain through each
+        best_first = np.full(len(layers[0][1]), np.inf)
+        for end, c in enumerate(cost):
+            k = end
+            for b in reversed(back):
+                k = b[k]
+            if k >= 0:
+                best_first[k] = min(best_first[k], c)
+        order = np.argsort(best_first, kind="stable")
+        return [layers[0][1][k] for k in order]
