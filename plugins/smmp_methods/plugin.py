@@ -9,7 +9,7 @@ from __future__ import annotations
 from smmp.components import Choice, Method
 from smmp.hookspecs import hookimpl
 
-#: tuned parameters of the ``akr`` method (measured with docs/bench_akr.py). The trajopt
+#: tuned parameters of the ``akr`` method (measured with `smmp compare`, docs/benchmarks.md). The trajopt
 #: defaults are the tuned values; they are repeated here so the method states them.
 AKR_TRAJOPT: dict = {"waypoints": 30, "collision_slots": 4, "segment_samples": 0, "retries": 5}
 #: refiner parameters: the defaults. (Tried collision_margin 0.035 > the safety distance:
