@@ -117,10 +117,11 @@ def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState
     return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request)
 
 
-def _attempt(problem, ap, backend, initialiser, q_goal) -> tuple[StepRecord, object]:
-    """Plan and validate one action towards ``q_goal``."""
+def _attempt(problem, ap, backend, initialiser, q_goal, budget: float) -> tuple[StepRecord, object]:
+    """Plan and validate one action towards ``q_goal`` within ``budget`` seconds."""
     mp = ap.problem
     mp.q_goal = q_goal
+    mp.time_budget = budget
     t0 = time.perf_counter()
     result = backend.solve(mp, initialiser)
     t1 = time.perf_counter()
@@ -144,7 +145,9 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
                  settings: PlanningSettings, progress: Callable[[str], None] | None = None) -> list[StepRecord]:
     """Plan the actions in order. When an action's motion fails, its next-ranked goals are
     tried (``settings.goal_tries`` in all); when none works, the previous action is
-    re-planned to its next goal (at most ``settings.backtracks`` times per plan)."""
+    re-planned to its next goal (at most ``settings.backtracks`` times per plan). Every
+    attempt gets at most ``settings.time_budget`` seconds, and all attempts together at most
+    that per action of the plan."""
     refiner = stack.create(registry, "refiner")
     initialiser = stack.create(registry, "initialiser")
     backend = stack.create(registry, "motion_backend")
@@ -170,7 +173,8 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         step, result, tried = None, None, 0
         while pending[i] and not deadline.expired():
             tried += 1
-            step, result = _attempt(problem, ap, backend, initialiser, pending[i].pop(0))
+            budget = min(settings.time_budget, deadline.remaining())
+            step, result = _attempt(problem, ap, backend, initialiser, pending[i].pop(0), budget)
             acc["motion_s"] += step.timings["motion_s"]
             acc["validate_s"] += step.timings["validate_s"]
             if step.success:

@@ -1,7 +1,7 @@
 """Registers the built-in methods (entry point ``methods`` in group ``smmp``).
 
-``akr`` is the paper's SMMP+TO: AKR modelling, a task plan from Fast Downward, the IK
-goal of least weighted travel, the A* warm start and trajectory optimisation.
+``akr`` is the paper's SMMP+TO: AKR modelling, a task plan from Fast Downward, plan
+refinement with look-ahead (Alg. 2), the A* warm start and trajectory optimisation.
 """
 
 from __future__ import annotations
@@ -9,20 +9,21 @@ from __future__ import annotations
 from smmp.components import Choice, Method
 from smmp.hookspecs import hookimpl
 
-#: tuned parameters of the ``akr`` method (measured with `smmp compare`, docs/benchmarks.md). The trajopt
-#: defaults are the tuned values; they are repeated here so the method states them.
-AKR_TRAJOPT: dict = {"waypoints": 30, "collision_slots": 4, "segment_samples": 0, "retries": 5}
-#: refiner parameters: the defaults. (Tried collision_margin 0.035 > the safety distance:
-#: it fixed the 4 failing kitchen seeds of the reference run but 50-seed success did not
-#: improve, door 68% -> 62%, kitchen 92% -> 90%, so it is not used.)
-AKR_REFINER: dict = {}
+#: trajopt parameters of ``akr`` (measured with `smmp compare`, docs/benchmarks.md). Two
+#: perturbed attempts per goal: the orchestrator's fall-back to the next-ranked goal gives
+#: more diverse second chances than further perturbations of the same goal (20 seeds each:
+#: door 95% both ways, p90 time 10.7 s with 5 attempts vs 5.0 s with 2).
+AKR_TRAJOPT: dict = {"waypoints": 30, "collision_slots": 4, "segment_samples": 0, "retries": 2}
+#: refiner: look one action ahead (the paper used l = 3 in simulation; our door and drawer
+#: tasks have two actions). Raising the goals' clearance (collision_margin 0.035) did not help.
+AKR_REFINER: dict = {"window": 1}
 
 
 @hookimpl
 def smmp_methods():
     return [Method("akr", {
         "task_planner": Choice("fast-downward"),
-        "refiner": Choice("nearest", dict(AKR_REFINER)),
+        "refiner": Choice("window", dict(AKR_REFINER)),
         "initialiser": Choice("astar"),
         "motion_backend": Choice("trajopt", dict(AKR_TRAJOPT)),
-    }, summary="SMMP+TO: AKR, Fast Downward, nearest IK goal, A* warm start, trajectory optimisation")]
+    }, summary="SMMP+TO: AKR, Fast Downward, plan refinement (look-ahead), A* warm start, trajectory optimisation")]
