@@ -45,8 +45,8 @@ class PlanningSettings:
     safety_distance: float = 0.03
     time_budget: float = 30.0  # per action, seconds
     contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
-    goal_tries: int = 2  # goal configurations tried per action, best first (paper: retries per action)
-    backtracks: int = 1  # times per plan a failed action may send the previous one to its next goal
+    goal_tries: int = 2  # goal configurations tried per visit of an action, best first (paper: retries per action)
+    backtracks: int = 2  # times per plan a failed action may send the previous one to its next goal
 
 
 def parse_action(problem, verb: str, args) -> ActionSpec:

@@ -117,6 +117,19 @@ def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState
     return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request)
 
 
+ALIKE_BASE_M = 0.25  # goals whose bases are this close ...
+ALIKE_YAW_RAD = 0.5  # ... and this alike in heading count as the same choice
+
+
+def _alike(q: np.ndarray, ref: np.ndarray, akr) -> bool:
+    b = akr.base_dofs
+    close = np.linalg.norm(q[b[:2]] - ref[b[:2]]) < ALIKE_BASE_M
+    if len(b) > 2:
+        d = (q[b[2]] - ref[b[2]] + np.pi) % (2 * np.pi) - np.pi
+        close = close and abs(d) < ALIKE_YAW_RAD
+    return bool(close)
+
+
 def _attempt(problem, ap, backend, initialiser, q_goal, budget: float) -> tuple[StepRecord, object]:
     """Plan and validate one action towards ``q_goal`` within ``budget`` seconds."""
     mp = ap.problem
@@ -165,13 +178,13 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
         if i not in pending:
-            pending[i] = list(refiner.select_goals(request))[: settings.goal_tries]
+            pending[i] = list(refiner.select_goals(request))
         t2 = time.perf_counter()
         acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
         acc["build_s"] += t1 - t0
         acc["refine_s"] += t2 - t1
         step, result, tried = None, None, 0
-        while pending[i] and not deadline.expired():
+        while pending[i] and tried < settings.goal_tries and not deadline.expired():
             tried += 1
             budget = min(settings.time_budget, deadline.remaining())
             step, result = _attempt(problem, ap, backend, initialiser, pending[i].pop(0), budget)
@@ -191,11 +204,16 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
             worlds.append(apply_action(problem, worlds[i], ap, result.trajectory.waypoints[-1]))
             i += 1
             continue
-        if i > 0 and backtracks < settings.backtracks and pending.get(i - 1) and not deadline.expired():
-            backtracks += 1  # the previous action ends elsewhere; this one is sampled afresh
-            pending.pop(i, None)
-            i -= 1
-            continue
+        if i > 0 and backtracks < settings.backtracks and not deadline.expired():
+            # the previous action ends elsewhere; goals like the one that led here would lead
+            # to the same local minima (the paper's argument for down-sampling), so skip them
+            failed_at = steps[i - 1].trajectory.waypoints[-1]
+            pending[i - 1] = [q for q in pending.get(i - 1, []) if not _alike(q, failed_at, ap.problem.akr)]
+            if pending[i - 1]:
+                backtracks += 1
+                pending.pop(i, None)  # this action is sampled afresh in the new world
+                i -= 1
+                continue
         break
     return steps
 
