@@ -142,11 +142,17 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
 def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Generator, *,
                                max_solutions: int, max_tries: int, collision_margin: float = 0.0,
                                settings: IKSettings = IKSettings(), deadline: Deadline | None = None,
-                               accept: Callable[[np.ndarray], bool] | None = None) -> tuple[list[np.ndarray], int]:
-    """Collision-free goal configurations, at most ``max_solutions``; returns (solutions, tries)."""
+                               accept: Callable[[np.ndarray], bool] | None = None,
+                               enough: int = 0, patience: int = 0) -> tuple[list[np.ndarray], int]:
+    """Collision-free goal configurations, at most ``max_solutions``; returns (solutions, tries).
+
+    With ``patience``, sampling also stops after that many tries once ``enough`` solutions
+    are found: where goals are rare, a few are worth more than the time to find many."""
     out: list[np.ndarray] = []
     tries = 0
     while len(out) < max_solutions and tries < max_tries:
+        if patience and tries >= patience and len(out) >= max(1, enough):
+            break
         if deadline is not None and deadline.expired():
             break
         tries += 1

@@ -19,6 +19,9 @@ from smmp.kinematics.collision import close_pairs
 from smmp.motion import Deadline, MotionProblem
 
 
+ENOUGH_GOALS = 2  # after a third of the tries, this many goals suffice
+
+
 @dataclass
 class GoalRequest:
     problem: MotionProblem
@@ -67,5 +70,6 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
 
     found, _ = sample_goal_configurations(
         akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,
-        collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=reachable)
+        collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=reachable,
+        enough=ENOUGH_GOALS, patience=max_tries // 3)
     return found
