@@ -17,11 +17,14 @@ def _plt():
     return plt
 
 
-def _save(plt, fig, out_base: Path) -> list[Path]:
+def save_figure(fig, out_base: Path, dpi: int = 130) -> list[Path]:
+    """Save ``fig`` as ``out_base.png`` (to look at) and ``out_base.pdf`` (for a paper), then close it."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
     paths = [out_base.with_suffix(f".{ext}") for ext in ("png", "pdf")]
     for p in paths:
-        fig.savefig(p, dpi=130)
+        fig.savefig(p, dpi=dpi)
     plt.close(fig)
     return paths
 
@@ -51,7 +54,7 @@ def comparison_figure(rows: list[dict], out_base: Path) -> list[Path]:
             ax.set_xticks(range(len(methods)))
             ax.set_xticklabels(methods, rotation=20, ha="right", fontsize=8)
             ax.set_title(f"{problem}: {label}", fontsize=9)
-    return _save(plt, fig, out_base)
+    return save_figure(fig, out_base)
 
 
 def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
@@ -75,4 +78,4 @@ def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
         ax.set_ylabel("cumulative success (%)")
         ax.set_title(problem, fontsize=9)
         ax.legend(fontsize=7)
-    return _save(plt, fig, out_base)
+    return save_figure(fig, out_base)

@@ -15,6 +15,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from smmp.errors import SmmpError
+from smmp.plots import save_figure
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import inv
 from smmp.world import _half_extents, initial_world, object_link_poses
@@ -127,12 +128,7 @@ def figure(problem, result: dict, out_base: Path, every: int = 4) -> list[Path]:
     status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
     ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
     ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    paths = [out_base.with_suffix(".png"), out_base.with_suffix(".pdf")]
-    for p in paths:
-        fig.savefig(p, dpi=130)
-    plt.close(fig)
-    return paths
+    return save_figure(fig, out_base)
 
 
 def html(problem, result: dict, path: Path) -> Path:

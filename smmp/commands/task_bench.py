@@ -17,6 +17,7 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
 from smmp.errors import SmmpError
+from smmp.plots import save_figure
 from smmp.rearrangement import DOMAINS, MAX_OBJECTS, MIN_OBJECTS, domain_file, generate, write_instance
 from smmp.taskplan import create_task_planner
 
@@ -253,12 +254,7 @@ def plot(rows: list[dict], out_stem: Path, planner_name: str | None = None) -> l
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Rearrangement of m objects on m+1 tables ({planner_name or 'all planners'})", fontsize=10)
-    fig.tight_layout()
-    paths = [out_stem.with_suffix(".png"), out_stem.with_suffix(".pdf")]
-    for p in paths:
-        fig.savefig(p, dpi=150)
-    plt.close(fig)
-    return paths
+    return save_figure(fig, out_stem, dpi=150)
 
 
 def run(args) -> int:
