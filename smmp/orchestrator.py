@@ -183,7 +183,7 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
         acc["build_s"] += t1 - t0
         acc["refine_s"] += t2 - t1
-        step, result, tried = None, None, 0
+        step, result, tried, had_goals = None, None, 0, bool(pending[i])
         while pending[i] and tried < settings.goal_tries and not deadline.expired():
             tried += 1
             budget = min(settings.time_budget, deadline.remaining())
@@ -193,7 +193,10 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
             if step.success:
                 break
         if step is None:
-            step = StepRecord(str(actions[i]), False, "no IK goal: no valid goal configuration found")
+            reason = ("timeout: the plan's time budget is spent" if had_goals else
+                      "no IK goal: no valid goal configuration found" if acc["motion_s"] == 0
+                      else "no IK goal: every goal configuration was tried")
+            step = StepRecord(str(actions[i]), False, reason)
         step.timings = dict(acc)
         step.info["goals_tried"] = tried
         step.info["backtracks"] = backtracks
