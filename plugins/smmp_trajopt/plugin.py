@@ -48,10 +48,12 @@ def params() -> tuple[Param, ...]:
         Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance"),
         Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)"),
         Param("penalty_initial", "float", d.penalty_initial, "initial l1 penalty coefficient (REFERENCE: 10)"),
+        Param("qp_solver", "str", d.qp_solver, "QP of each convexification: piqp (interior point) or osqp "
+              "(ADMM, set up once and warm-started)", choices=("piqp", "osqp")),
     )
 
 
 @hookimpl
 def smmp_motion_backends():
     return [Component("motion_backend", "trajopt", _factory, params(),
-                      summary="TrajOpt-style SQP over the AKR waypoints (OSQP, l1 penalties, trust region)")]
+                      summary="TrajOpt-style SQP over the AKR waypoints (l1 penalties, trust region; PIQP or OSQP)")]
