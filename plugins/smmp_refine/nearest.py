@@ -7,18 +7,20 @@ least weighted travel from the current configuration, like the authors' goal cho
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from smmp.ik import weighted_distance
 from smmp.refine import GoalRequest, candidate_goals
 
 
+@dataclass
 class NearestGoal:
-    def __init__(self, candidates: int, max_tries: int, collision_margin: float, base_clearance: float):
-        self.candidates = candidates
-        self.max_tries = max_tries
-        self.collision_margin = collision_margin
-        self.base_clearance = base_clearance
+    candidates: int
+    max_tries: int
+    collision_margin: float
+    base_clearance: float
 
     def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)

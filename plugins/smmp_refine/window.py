@@ -14,6 +14,8 @@ branch would multiply the cost by the number of branches.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
@@ -48,15 +50,14 @@ def travel(req_a: GoalRequest, qa: np.ndarray, req_b: GoalRequest, qb: np.ndarra
     return float(np.sum((w * (a - b)) ** 2))
 
 
+@dataclass
 class WindowRefiner:
-    def __init__(self, window: int, candidates: int, clusters: int, max_tries: int,
-                 collision_margin: float, base_clearance: float):
-        self.window = window
-        self.candidates = candidates
-        self.clusters = clusters
-        self.max_tries = max_tries
-        self.collision_margin = collision_margin
-        self.base_clearance = base_clearance
+    window: int
+    candidates: int
+    clusters: int
+    max_tries: int
+    collision_margin: float
+    base_clearance: float
 
     def _layer(self, request: GoalRequest) -> list[np.ndarray]:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
