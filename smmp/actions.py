@@ -18,7 +18,7 @@ from smmp.errors import SmmpError
 from smmp.kinematics import se3
 from smmp.kinematics.akr import GraspedObject, build_robot_akr
 from smmp.motion import JointGoal, MotionProblem, PoseGoal, TaskGoal
-from smmp.world import Held, WorldState, footprint_obstacles, object_link_poses, static_geometry
+from smmp.world import Held, WorldState, footprint_obstacles, half_extents, object_link_poses, static_geometry
 
 VERBS = ("pick-akr", "place-akr")
 GRASP_TOLERANCE = 0.01  # m, end effector at the grasp pose
@@ -74,14 +74,8 @@ def _ee_rigid_group(tree, ee_link: str) -> list[str]:
 
 
 def _base_top(robot) -> float:
-    tops = [g.origin[2, 3] + _half_height(g.shape) for g in robot.tree.links[robot.tree.root].geometries]
-    return robot.base_height + (max(tops) if tops else 0.0)
-
-
-def _half_height(shape) -> float:
-    from smmp.world import _half_extents
-
-    return float(_half_extents(shape)[2])
+    tops = [g.origin[2, 3] + half_extents(g.shape)[2] for g in robot.tree.links[robot.tree.root].geometries]
+    return robot.base_height + (float(max(tops)) if tops else 0.0)
 
 
 def base_grid(problem, static):

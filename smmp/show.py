@@ -18,14 +18,14 @@ from smmp.errors import SmmpError
 from smmp.plots import save_figure
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import inv
-from smmp.world import _half_extents, initial_world, object_link_poses
+from smmp.world import half_extents, initial_world, object_link_poses
 
 _CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
 
 
 def footprint(shape, pose: np.ndarray) -> np.ndarray:
     """(k, 2) polygon: the floor projection of the shape's bounding box."""
-    pts = (pose[:3, :3] @ (_CORNERS * _half_extents(shape)).T).T + pose[:3, 3]
+    pts = (pose[:3, :3] @ (_CORNERS * half_extents(shape)).T).T + pose[:3, 3]
     xy = pts[:, :2]
     return xy[ConvexHull(xy).vertices]
 

@@ -84,7 +84,7 @@ def footprint_obstacles(static: list[tuple], max_height: float):
     out = []
     for _name, shape, pose in static:
         R, p = pose[:3, :3], pose[:3, 3]
-        half = _half_extents(shape)
+        half = half_extents(shape)
         # world-axis half extents of the rotated box bounding the shape
         aabb = np.abs(R) @ half
         if p[2] - aabb[2] > max_height:
@@ -99,7 +99,7 @@ def footprint_obstacles(static: list[tuple], max_height: float):
     return out
 
 
-def _half_extents(shape) -> np.ndarray:
+def half_extents(shape) -> np.ndarray:
     if isinstance(shape, Box):
         return np.asarray(shape.size, dtype=float) / 2
     if isinstance(shape, Sphere):
