@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from smmp.metrics import cumulative_success
+
 
 def _plt():
     import matplotlib
@@ -68,11 +70,11 @@ def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
             n_steps = max((len(r.get("actions", [])) for r in rs), default=0)
             if n_steps == 0:
                 continue
-            rates = []
-            for k in range(n_steps):
-                ok = sum(1 for r in rs if len(r.get("step_success", [])) > k and all(r["step_success"][: k + 1]))
-                rates.append(100.0 * ok / len(rs))
+            padded = [list(r.get("step_success", [])) + [False] * n_steps for r in rs]
+            per_trial = [cumulative_success(s[:n_steps]) for s in padded]
+            rates = [100.0 * sum(t[k] for t in per_trial) / len(rs) for k in range(n_steps)]
             ax.plot(range(1, n_steps + 1), rates, marker="o", label=method)
+            ax.set_xticks(range(1, n_steps + 1))
         ax.set_ylim(0, 105)
         ax.set_xlabel("step")
         ax.set_ylabel("cumulative success (%)")

@@ -6,7 +6,6 @@ detaches it); everything a planner needs to see as an obstacle is derived from h
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -110,6 +109,3 @@ def half_extents(shape) -> np.ndarray:
         return np.array([shape.radius, shape.radius, shape.length / 2 + shape.radius])
     raise SmmpError(f"shape {type(shape).__name__} has no footprint (meshes are not static obstacles)")
 
-
-def replace(world: WorldState, **changes) -> WorldState:
-    return dataclasses.replace(world.copy(), **changes)
