@@ -174,19 +174,24 @@ def test_point_trajectory_avoids_a_disc():
     assert np.max(np.abs(q[:, 1])) > 0.9
 
 
-def test_points_on_a_circle_equality():
-    radius = 1.5
+CIRCLE_RADIUS, CIRCLE_T = 1.5, 8
+
+
+def circle_problem():
+    """8 planar points that must stay on a circle, pulled towards +x; a random start."""
 
     def on_circle(x):
         p = x.reshape(-1, 2)
-        return np.sum(p**2, axis=1) - radius**2, 2 * p
+        return np.sum(p**2, axis=1) - CIRCLE_RADIUS**2, 2 * p
 
-    T, n = 8, 2
-    group = ConstraintGroup("circle", "eq", SparsityPattern.waypoint_rows(T, n, 1), on_circle)
-    P = smoothness_cost(T, n, 1.0, 0.5)
-    c = np.tile([-1.0, 0.0], T)  # pulls every point towards +x
-    rng = np.random.default_rng(4)
-    result = solve_sqp(SQPProblem(P=P, c=c, groups=[group]), rng.normal(size=T * n))
+    group = ConstraintGroup("circle", "eq", SparsityPattern.waypoint_rows(CIRCLE_T, 2, 1), on_circle)
+    problem = SQPProblem(P=smoothness_cost(CIRCLE_T, 2, 1.0, 0.5), c=np.tile([-1.0, 0.0], CIRCLE_T), groups=[group])
+    return problem, np.random.default_rng(4).normal(size=CIRCLE_T * 2)
+
+
+def test_points_on_a_circle_equality():
+    radius, T, n = CIRCLE_RADIUS, CIRCLE_T, 2
+    result = solve_sqp(*circle_problem())
     assert result.converged
     r = np.linalg.norm(result.x.reshape(T, n), axis=1)
     np.testing.assert_allclose(r, radius, atol=5e-3)
@@ -349,16 +354,7 @@ def test_malformed_callbacks_raise_value_error():
 
 def test_second_order_correction_speeds_up_sliding_along_an_equality_manifold():
     # points pulled along a circle they must stay on: plain l1-SQP rejects tangent steps
-    radius = 1.5
-
-    def on_circle(x):
-        p = x.reshape(-1, 2)
-        return np.sum(p**2, axis=1) - radius**2, 2 * p
-
-    T, n = 8, 2
-    group = ConstraintGroup("circle", "eq", SparsityPattern.waypoint_rows(T, n, 1), on_circle)
-    problem = SQPProblem(P=smoothness_cost(T, n, 1.0, 0.5), c=np.tile([-1.0, 0.0], T), groups=[group])
-    x0 = np.random.default_rng(4).normal(size=T * n)
+    problem, x0 = circle_problem()
     with_soc = solve_sqp(problem, x0, SQPSettings(max_iterations=60))
     without = solve_sqp(problem, x0, SQPSettings(max_iterations=60, second_order_correction=False))
     assert with_soc.converged
