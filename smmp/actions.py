@@ -214,13 +214,8 @@ def _exempt_resting_contacts(akr, q_start, margin, robot, attachment, static):
     from smmp.kinematics.collision import pair_distances
 
     res = pair_distances(akr.compiled, q_start)
-    object_links = set(attachment.tree.links)
-    exempt = []
-    for k, d in enumerate(res.distance):
-        a, b = akr.compiled.pair_names[k]
-        if d < margin and ((a in object_links and b in akr.compiled.static_names) or
-                           (b in object_links and a in akr.compiled.static_names)):
-            exempt.append((a, b))
+    touching = akr.compiled.static_pair_mask(attachment.tree.links) & (np.asarray(res.distance) < margin)
+    exempt = [akr.compiled.pair_names[k] for k in np.flatnonzero(touching)]
     if not exempt:
         return akr
     return build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=exempt)

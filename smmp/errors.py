@@ -8,7 +8,3 @@ with exit status 2, so its message must name the file, field or value at fault.
 class SmmpError(Exception):
     """A problem with the user's input: bad file, unknown name, wrong value."""
 
-
-def where(path, field: str | None = None) -> str:
-    """Format a location prefix such as ``stack.toml: [motion_backend].waypoints``."""
-    return f"{path}: {field}" if field else str(path)

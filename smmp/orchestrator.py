@@ -77,8 +77,7 @@ class PlanResult:
 def _clear_of_obstacles(compiled, q, margin: float) -> bool:
     """No robot link within ``margin`` of a static obstacle (self pairs are not asked)."""
     res = close_pairs(compiled, q, margin)
-    statics = set(compiled.static_names)
-    return not any(a in statics or b in statics for a, b in (compiled.pair_names[k] for k in res.pair_ids))
+    return not np.any(compiled.static_pair_mask()[res.pair_ids])
 
 
 def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float]:

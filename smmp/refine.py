@@ -40,20 +40,12 @@ class Refiner(Protocol):
         planning fails (``PlanningSettings.goal_tries``)."""
 
 
-def base_link(akr) -> str:
-    """The robot link carried by the virtual base (the mobile base body)."""
-    return akr.tree.joints[akr.base_joint_names[-1]].child
-
-
 def base_clear(akr, q: np.ndarray, clearance: float) -> bool:
     """The base body at least ``clearance`` from every static obstacle (room to manoeuvre)."""
     if clearance <= 0:
         return True
-    c = akr.compiled
-    body, statics = base_link(akr), set(c.static_names)
-    res = close_pairs(c, q, clearance)
-    return not any(body in pair and (pair[0] in statics or pair[1] in statics)
-                   for pair in (c.pair_names[k] for k in res.pair_ids))
+    res = close_pairs(akr.compiled, q, clearance)
+    return not np.any(akr.compiled.static_pair_mask({akr.base_link})[res.pair_ids])
 
 
 def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: float,

@@ -45,11 +45,10 @@ from typing import Callable, Mapping
 import numpy as np
 
 from smmp.errors import SmmpError
+from smmp.kinematics.akr import base_joint_names
 from smmp.kinematics.se3 import rpy_to_matrix, transform
 from smmp.kinematics.tree import Box, Capsule, Geometry, Joint, KinematicTree, Link
 
-PLANAR_BASE_JOINTS = ("base_x", "base_y", "base_yaw")
-FLOATING_BASE_JOINTS = ("base_x", "base_y", "base_z", "base_roll", "base_pitch", "base_yaw")
 
 # UR5e, Universal Robots' published DH parameters (standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha)).
 UR5E_DH = {
@@ -99,7 +98,7 @@ class RobotModel:
 
     @property
     def base_joints(self) -> tuple[str, ...]:
-        return PLANAR_BASE_JOINTS if self.base == "planar" else FLOATING_BASE_JOINTS
+        return base_joint_names(self.base)
 
     def base_pose(self, values: Mapping[str, float] | None = None) -> np.ndarray:
         """World pose of the base frame for virtual base joint values (missing ones are 0)."""

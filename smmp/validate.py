@@ -38,6 +38,12 @@ class Validation:
     checks: dict = field(default_factory=dict)
 
 
+def sampling_resolution(safety_distance: float) -> float:
+    """Largest motion of any link frame between two dense samples: half the safety
+    distance, at most ``MAX_RESOLUTION`` (the one home of this rule)."""
+    return min(MAX_RESOLUTION, 0.5 * safety_distance) if safety_distance > 0 else MAX_RESOLUTION
+
+
 def _frame_positions(model, data, q) -> np.ndarray:
     pin.framesForwardKinematics(model, data, q)
     return np.array([f.translation for f in data.oMf])
@@ -85,7 +91,7 @@ def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
         j = int(np.argmax(over))
         return Validation(False, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
 
-    resolution = min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
+    resolution = sampling_resolution(problem.safety_distance)
     has_chain = akr.chain_dim > 0
     worst_chain = 0.0
     samples = 0

@@ -14,9 +14,6 @@ from smmp.errors import SmmpError
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.tree import Box, Cylinder, Sphere, Capsule
 
-BASE_JOINTS_PLANAR = ("base_x", "base_y", "base_yaw")
-
-
 @dataclass(frozen=True)
 class Held:
     """An object attached to the end effector: grasped ``link`` at ``attach`` (ee -> link)."""
@@ -44,9 +41,14 @@ class WorldState:
         return w
 
 
+def base_pose_values(pose: tuple[float, float, float]) -> dict[str, float]:
+    """Virtual base joint values of a floor pose (x, y, yaw); any other base joint stays 0."""
+    return {"base_x": float(pose[0]), "base_y": float(pose[1]), "base_yaw": float(pose[2])}
+
+
 def initial_world(problem, base_pose: tuple[float, float, float]) -> WorldState:
     robot = problem.robot
-    values = {"base_x": base_pose[0], "base_y": base_pose[1], "base_yaw": base_pose[2], **robot.home}
+    values = {**base_pose_values(base_pose), **robot.home}
     return WorldState(
         robot=values,
         object_joints={n: dict(o.joints) for n, o in problem.scene.objects.items()},

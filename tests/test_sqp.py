@@ -1,4 +1,4 @@
-"""The TrajOpt-style SQP core (plugins/smmp_trajopt/sqp.py), independent of any robot."""
+"""The TrajOpt-style SQP core (smmp/optim/sqp.py), independent of any robot."""
 
 import time
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from smmp_trajopt import sqp
-from smmp_trajopt.sqp import (
+from smmp.optim import sqp
+from smmp.optim.sqp import (
     ConstraintGroup,
     LinearConstraints,
     SparsityPattern,

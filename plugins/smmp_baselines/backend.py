@@ -104,19 +104,12 @@ class BaselineBackend:
     def _base_links(akr) -> set[str]:
         """The robot's base body: its root link and every link fixed to it."""
         tree = akr.tree
-        root = tree.joints[akr.base_joint_names[-1]].child
-        out, todo = set(), [root]
+        out, todo = set(), [akr.base_link]
         while todo:
             link = todo.pop()
             out.add(link)
             todo.extend(j.child for j in tree.child_joints(link) if j.type == "fixed")
         return out
-
-    @staticmethod
-    def _pairs_vs_static(akr, links: set[str]) -> np.ndarray:
-        statics = set(akr.compiled.static_names)
-        return np.array([(a in links and b in statics) or (b in links and a in statics)
-                         for a, b in akr.compiled.pair_names], dtype=bool)
 
     def _base_path(self, problem: MotionProblem, q_from: np.ndarray, base_goal: np.ndarray, pairs: np.ndarray,
                    deadline: Deadline, info: dict, what: str) -> np.ndarray:
@@ -171,7 +164,7 @@ class BaselineBackend:
         s = self.settings
         bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
         q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
-        pairs = self._pairs_vs_static(akr, self._robot_links(akr))
+        pairs = akr.compiled.static_pair_mask(self._robot_links(akr))
         W1 = self._base_path(problem, q0, qg[bd], pairs, deadline, info, "base")
         # then the arm, base fixed at the reach pose
         q_mid = W1[-1]
@@ -223,7 +216,7 @@ class BaselineBackend:
         gi = joint_indices(akr, goal.joints)
         target = np.asarray(goal.values, float)
         q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
-        W = self._base_path(problem, q0, qg[bd], self._pairs_vs_static(akr, self._base_links(akr)),
+        W = self._base_path(problem, q0, qg[bd], akr.compiled.static_pair_mask(self._base_links(akr)),
                             deadline, info, "base")
         T = len(W)
         steps = T - 1

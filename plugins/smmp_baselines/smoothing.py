@@ -8,7 +8,8 @@ fixed) and the arm's reach to the handle (the base fixed) are each this problem:
                 d_safe − sd_p(q) ≤ 0  for the K closest *selected* pairs p at every
                 interior waypoint and at points inside every segment (l1 penalty)
 
-solved with the generic SQP of :mod:`smmp_trajopt.sqp`. ``pairs`` selects which collision
+solved with the core SQP (:mod:`smmp.optim.sqp`) and the shared rows of
+:mod:`smmp.optim.rows`. ``pairs`` selects which collision
 pairs count (e.g. the base's links against the static scene): the baselines do not see
 the whole A-Space, only their own part of it.
 """
@@ -19,10 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smmp.kinematics.collision import distance_rows
-from smmp_trajopt.sqp import (
-    ConstraintGroup,
-    SparsityPattern,
+from smmp.optim.rows import CollisionSlots, collision_between_group, collision_group, dense_hits
+from smmp.optim.sqp import (
     SQPProblem,
     SQPSettings,
     pin_waypoint,
@@ -31,8 +30,7 @@ from smmp_trajopt.sqp import (
     velocity_limit_rows,
     waypoint_bounds,
 )
-
-UNUSED = -1.0
+from smmp.validate import sampling_resolution
 
 
 @dataclass
@@ -68,7 +66,7 @@ def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float =
                    max_step, max_iterations, max(1e-3, t_end - time.perf_counter()))
         if not r.feasible:
             return r
-        hits = _dense_hits(akr, r.waypoints, pairs, d_safe)
+        hits = dense_hits(akr.compiled, r.waypoints, sampling_resolution(d_safe), pairs=pairs, edge=0.02)
         if not hits:
             return r
         if p == refine_passes or time.perf_counter() >= t_end:
@@ -77,24 +75,6 @@ def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float =
         W = r.waypoints
     return SmoothResult(r.waypoints, True, f"still collides between samples after {refine_passes} refinements",
                         r.iterations, r.max_violation)
-
-
-def _dense_hits(akr, W, pairs, d_safe) -> list[tuple[int, float]]:
-    """Segments (t, a) where the dense samples collide on the selected pairs."""
-    from smmp.validate import MAX_RESOLUTION, dense_samples
-
-    c = akr.compiled
-    resolution = min(MAX_RESOLUTION, 0.5 * d_safe) if d_safe > 0 else MAX_RESOLUTION
-    hits: dict[int, list[float]] = {}
-    for tf, q in dense_samples(c, W, resolution):
-        if tf == 0.0 or not c.in_collision(q, 0.0):
-            continue
-        names = c.colliding_pairs(q, 0.0)
-        index = {n: k for k, n in enumerate(c.pair_names)}
-        if any(pairs[index[n]] for n in names):
-            t = int(np.ceil(tf)) - 1
-            hits.setdefault(t, []).append(tf - t)
-    return [(t, float(np.clip(np.median(a), 0.02, 0.98))) for t, a in hits.items()]
 
 
 def _solve(akr, W0, dofs, pairs, seg, d_safe, margin, slots, velocity_weight, acceleration_weight, max_step,
@@ -113,47 +93,9 @@ def _solve(akr, W0, dofs, pairs, seg, d_safe, margin, slots, velocity_weight, ac
         W[:, dofs] = x.reshape(T, m)
         return W
 
-    def slots_at(q):
-        d, J, ids = distance_rows(c, q, d_safe + margin)
-        keep = pairs[ids] if len(ids) else np.zeros(0, bool)
-        d, J = d[keep], J[keep][:, dofs]
-        vals = np.full(slots, UNUSED)
-        jac = np.zeros((slots, m))
-        if len(d):
-            order = np.argsort(d, kind="stable")[:slots]
-            vals[: len(order)] = d_safe - d[order]
-            jac[: len(order)] = -J[order]
-        return vals, jac
-
-    interior = np.arange(1, T - 1)
-
-    def at_waypoints(x):
-        W = full(x)
-        vals = np.empty((len(interior), slots))
-        jac = np.empty((len(interior), slots, m))
-        for i, t in enumerate(interior.tolist()):
-            vals[i], jac[i] = slots_at(W[t])
-        return vals.ravel(), jac
-
-    def between(x):
-        W = full(x)
-        vals = np.empty((len(seg), slots))
-        jac = np.empty((len(seg), slots, 2 * m))
-        for i, (t, a) in enumerate(seg):
-            v, J = slots_at((1.0 - a) * W[t] + a * W[t + 1])
-            vals[i] = v
-            jac[i, :, :m] = (1.0 - a) * J
-            jac[i, :, m:] = a * J
-        return vals.ravel(), jac
-
-    cols = []
-    for t, _a in seg:
-        cols.extend([np.arange(t * m, (t + 2) * m)] * slots)
-    groups = [
-        ConstraintGroup("collision", "ineq", SparsityPattern.waypoint_rows(T, m, slots, waypoints=interior),
-                        at_waypoints),
-        ConstraintGroup("collision_between", "ineq", SparsityPattern.from_rows(cols), between),
-    ]
+    rows = CollisionSlots(c, d_safe, margin, slots, dofs=dofs, pairs=pairs)
+    groups = [collision_group(rows, T, full, range(1, T - 1)),
+              collision_between_group(rows, full, [t for t, _ in seg], [a for _, a in seg])]
     lb, ub = waypoint_bounds(T, c.lower[dofs], c.upper[dofs])
     x0 = np.clip(W0[:, dofs], c.lower[dofs], c.upper[dofs])
     lb, ub = pin_waypoint(lb, ub, m, 0, W0[0, dofs])

@@ -1,7 +1,7 @@
 """The ``trajopt`` motion backend: the paper's trajectory optimisation in the A-Space.
 
 Variables are the waypoints ``q_1..q_T`` of the AKR (waypoint-major, ``x[t*n + j]``).
-The problem handed to :func:`smmp_trajopt.sqp.solve_sqp` is
+The problem handed to :func:`smmp.optim.sqp.solve_sqp` is
 
 * objective: ``Σ_t ‖W_v δq_t‖² + Σ_t ‖W_a δ²q_t‖²`` with diagonal weights per DoF kind
   (base x/y, base yaw, arm, object), paper eq. "opt_objective";
@@ -47,8 +47,8 @@ import numpy as np
 from smmp.goals import goal_reached, joint_indices, task_residual
 from smmp.kinematics.collision import distance_rows
 from smmp.motion import Deadline, JointGoal, MotionProblem, MotionResult, Trajectory
-from smmp.validate import colliding_pair, dense_samples, validate
-from smmp_trajopt.sqp import (
+from smmp.optim.rows import CollisionSlots, chain_group, collision_between_group, collision_group, dense_hits
+from smmp.optim.sqp import (
     ConstraintGroup,
     SparsityPattern,
     SQPProblem,
@@ -61,8 +61,7 @@ from smmp_trajopt.sqp import (
     velocity_limit_rows,
     waypoint_bounds,
 )
-
-UNUSED_SLOT = -1.0  # value of an unused collision slot (an inequality comfortably satisfied)
+from smmp.validate import sampling_resolution, validate
 
 
 @dataclass
@@ -178,21 +177,15 @@ class TrajOptProblem:
             groups.append(ConstraintGroup(
                 "goal", "eq", SparsityPattern.waypoint_rows(T, n, len(r), waypoints=[T - 1]),
                 self._goal, weight=s.goal_weight))
+        full = self._wp
         if akr.chain_dim > 0:
-            groups.append(ConstraintGroup(
-                "chain", "eq", SparsityPattern.waypoint_rows(T, n, akr.chain_dim, waypoints=range(1, T)),
-                self._chain, weight=s.chain_weight))
+            groups.append(chain_group(akr, T, full, range(1, T), weight=s.chain_weight))
         if self.K > 0 and len(self.c.pair_names):
-            groups.append(ConstraintGroup(
-                "collision", "ineq", SparsityPattern.waypoint_rows(T, n, self.K, waypoints=samples.waypoints),
-                self._collision_waypoints, weight=s.collision_weight))
+            self.slots = CollisionSlots(self.c, self.d_safe, s.collision_margin, self.K)
+            groups.append(collision_group(self.slots, T, full, samples.waypoints, weight=s.collision_weight))
             if len(samples.seg_t):
-                cols = []
-                for t in samples.seg_t.tolist():
-                    cols.extend([np.arange(t * n, (t + 2) * n)] * self.K)
-                groups.append(ConstraintGroup(
-                    "collision_between", "ineq", SparsityPattern.from_rows(cols),
-                    self._collision_between, weight=s.collision_weight))
+                groups.append(collision_between_group(self.slots, full, samples.seg_t, samples.seg_a,
+                                                      weight=s.collision_weight))
         vmax = _per_kind(akr, s.max_step, "max_step")
         amax = _per_kind(akr, s.max_acceleration, "max_acceleration")
         linear = stack_linear(velocity_limit_rows(T, n, vmax), acceleration_limit_rows(T, n, amax))
@@ -206,49 +199,6 @@ class TrajOptProblem:
     def _goal(self, x):
         r, J = task_residual(self.akr, self._wp(x)[-1], self.problem.goal)
         return r, J
-
-    def _chain(self, x):
-        Q = self._wp(x)
-        m = self.akr.chain_dim
-        vals = np.empty((self.T - 1, m))
-        jac = np.empty((self.T - 1, m, self.n))
-        for t in range(1, self.T):
-            jac[t - 1] = self.akr.chain_jacobian(Q[t])
-            vals[t - 1] = self.akr.chain_residual(Q[t])
-        return vals.ravel(), jac
-
-    def _slots(self, q):
-        """K most critical pairs at q: hinge values d_safe - d and their Jacobian rows."""
-        d, J, _ = distance_rows(self.c, q, self.margin)
-        vals = np.full(self.K, UNUSED_SLOT)
-        jac = np.zeros((self.K, self.n))
-        if len(d):
-            order = np.argsort(d, kind="stable")[: self.K]
-            k = len(order)
-            vals[:k] = self.d_safe - d[order]
-            jac[:k] = -J[order]
-        return vals, jac
-
-    def _collision_waypoints(self, x):
-        Q = self._wp(x)
-        wps = self.samples.waypoints
-        vals = np.empty((len(wps), self.K))
-        jac = np.empty((len(wps), self.K, self.n))
-        for i, t in enumerate(wps.tolist()):
-            vals[i], jac[i] = self._slots(Q[t])
-        return vals.ravel(), jac
-
-    def _collision_between(self, x):
-        Q = self._wp(x)
-        st, sa = self.samples.seg_t, self.samples.seg_a
-        vals = np.empty((len(st), self.K))
-        jac = np.empty((len(st), self.K, 2 * self.n))
-        for i, (t, a) in enumerate(zip(st.tolist(), sa.tolist())):
-            v, J = self._slots((1.0 - a) * Q[t] + a * Q[t + 1])
-            vals[i] = v
-            jac[i, :, : self.n] = (1.0 - a) * J
-            jac[i, :, self.n:] = a * J
-        return vals.ravel(), jac
 
     def with_samples(self, seg_t, seg_a) -> "TrajOptProblem":
         """The same problem with extra collision samples inside segments."""
@@ -331,27 +281,6 @@ def project_initial(problem: MotionProblem, W: np.ndarray, iterations: int = 10,
     return out
 
 
-def follow_initial(problem: MotionProblem, T: int, base_weight: float = 3.0) -> np.ndarray | None:
-    """A constraint-following initial trajectory for an action that moves an object: the
-    object joints go linearly from the start to the goal configuration's values (or the
-    joint goal's), the robot starts at ``q_start`` and follows the held link waypoint by
-    waypoint with weighted min-norm steps (``project_initial``). None without a chain."""
-    akr = problem.akr
-    if akr.chain_dim == 0 or len(akr.object_dofs) == 0:
-        return None
-    obj = list(akr.object_dofs)
-    end = np.array(problem.q_start, dtype=float)
-    if problem.q_goal is not None:
-        end[obj] = problem.q_goal[obj]
-    if isinstance(problem.goal, JointGoal):
-        end[joint_indices(akr, problem.goal.joints)] = problem.goal.values
-    s = np.linspace(0.0, 1.0, T)[:, None]
-    W = np.repeat(np.asarray(problem.q_start, dtype=float)[None], T, axis=0)
-    W[:, obj] = (1 - s) * W[0, obj] + s * end[obj]
-    W = project_initial(problem, W, base_weight=base_weight, keep_last=False)
-    return W
-
-
 def worst_pair(tp: "TrajOptProblem", W: np.ndarray) -> str:
     """`` (a vs b at waypoint t)`` for the pair deepest inside the safety distance."""
     best = (np.inf, "", 0)
@@ -361,29 +290,6 @@ def worst_pair(tp: "TrajOptProblem", W: np.ndarray) -> str:
             k = int(np.argmin(d))
             best = (float(d[k]), " vs ".join(tp.c.pair_names[int(ids[k])]), t)
     return f" ({best[1]} at {best[0]:.3f} m, waypoint {best[2] + 1})" if best[1] else ""
-
-
-def dense_collisions(problem: MotionProblem, W: np.ndarray, resolution: float) -> list[tuple[int, float]]:
-    """Segments (t, a) where the dense samples collide: the middle of each colliding run."""
-    compiled = problem.akr.compiled
-    hits: dict[int, list[float]] = {}
-    for tf, q in dense_samples(compiled, W, resolution):
-        if tf == 0.0:
-            continue
-        if colliding_pair(compiled, q) is not None:
-            t = int(np.ceil(tf)) - 1
-            hits.setdefault(t, []).append(tf - t)
-    out = []
-    for t, fr in hits.items():
-        a = float(np.clip(np.median(fr), 0.05, 0.95))
-        out.append((t, a))
-    return out
-
-
-def _resolution(problem: MotionProblem) -> float:
-    from smmp.validate import MAX_RESOLUTION
-
-    return min(MAX_RESOLUTION, 0.5 * problem.safety_distance) if problem.safety_distance > 0 else MAX_RESOLUTION
 
 
 def retime(W: np.ndarray, dofs, schedule: np.ndarray) -> np.ndarray:
@@ -552,7 +458,7 @@ class TrajOptBackend:
             reason = check.reason
             if not reason.startswith("collision"):
                 return _Attempt(W, reason, False, log)
-            hits = dense_collisions(problem, W, _resolution(problem))
+            hits = dense_hits(problem.akr.compiled, W, sampling_resolution(problem.safety_distance))
             if not hits or p == s.refine_passes:
                 break
             tp = tp.with_samples([h[0] for h in hits], [h[1] for h in hits])

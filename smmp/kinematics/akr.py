@@ -52,7 +52,9 @@ ATTACHMENT = "attachment"
 BASE_TYPES = ("planar", "floating")
 ROOT_CONSTRAINTS = ("fixed", "planar", "floating")
 _X, _Y, _Z = np.eye(3)
-_BASE_JOINTS = {  # name, type, axis, lower, upper
+#: The virtual base joints of each base type, in kinematic order (the one home of their
+#: names): name, type, axis, default lower and upper limit.
+BASE_JOINTS = {
     "planar": [("base_x", "prismatic", _X, -10.0, 10.0), ("base_y", "prismatic", _Y, -10.0, 10.0),
                ("base_yaw", "revolute", _Z, -np.pi, np.pi)],
     "floating": [("base_x", "prismatic", _X, -10.0, 10.0), ("base_y", "prismatic", _Y, -10.0, 10.0),
@@ -61,6 +63,11 @@ _BASE_JOINTS = {  # name, type, axis, lower, upper
                  ("base_roll", "revolute", _X, -np.pi, np.pi)],
 }
 BASE_VELOCITY = 5.0
+
+
+def base_joint_names(base: str) -> tuple[str, ...]:
+    """Names of the virtual base joints of a ``planar`` or ``floating`` base."""
+    return tuple(spec[0] for spec in BASE_JOINTS[base])
 
 
 @dataclass
@@ -94,6 +101,11 @@ class AKR:
     frozen_object_values: dict[str, float] = field(default_factory=dict)  # side-branch joints
     _anchor_inv: pin.SE3 | None = field(default=None, repr=False)
     _up: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def base_link(self) -> str:
+        """The robot link carried by the virtual base (the mobile base body)."""
+        return self.tree.joints[self.base_joint_names[-1]].child
 
     @property
     def nq(self) -> int:
@@ -200,7 +212,7 @@ def build_akr(robot_tree: KinematicTree, ee_link: str, base: str = "planar", obj
     tree = KinematicTree(name=robot_tree.name if obj is None else f"{robot_tree.name}+{obj.tree.name}", root=WORLD)
     tree.add_link(Link(WORLD))
     base_names, parent = [], WORLD
-    spec = _BASE_JOINTS[base]
+    spec = BASE_JOINTS[base]
     for k, (name, jtype, axis, lo, hi) in enumerate(spec):
         lo, hi = (base_limits or {}).get(name, (lo, hi))
         velocity = float((base_velocity or {}).get(name, BASE_VELOCITY))

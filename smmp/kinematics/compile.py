@@ -32,7 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from smmp.errors import SmmpError
-from smmp.kinematics.tree import Box, Capsule, Cylinder, Joint, KinematicTree, Mesh, Shape, Sphere
+from smmp.kinematics.tree import Box, Capsule, Cylinder, Joint, KinematicTree, Mesh, Shape, Sphere, preorder
 
 LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _REVOLUTE = (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ)
@@ -71,6 +71,17 @@ class CompiledModel:
     @property
     def nq(self) -> int:
         return self.model.nq
+
+    def static_pair_mask(self, links=None) -> np.ndarray:
+        """Boolean mask over ``pair_names``: pairs of a static obstacle and a link (any
+        link, or one of ``links``)."""
+        key = ("static_pair_mask", None if links is None else frozenset(links))
+        if key not in self.cache:
+            statics = set(self.static_names)
+            keep = (lambda o: o not in statics) if links is None else key[1].__contains__
+            self.cache[key] = np.array([(a in statics and keep(b)) or (b in statics and keep(a))
+                                        for a, b in self.pair_names], dtype=bool)
+        return self.cache[key]
 
     def joint_index(self, name: str) -> int:
         return self.joint_names.index(name)
@@ -202,21 +213,9 @@ def _build_order(tree: KinematicTree) -> list[Joint]:
     placed = {tree.root}
     for j in tree.joints.values():
         if j.parent not in placed:
-            return _preorder(tree)
+            return preorder(list(tree.joints.values()), tree.root)
         placed.add(j.child)
     return list(tree.joints.values())
-
-
-def _preorder(tree: KinematicTree) -> list[Joint]:
-    children: dict[str, list[Joint]] = {}
-    for j in tree.joints.values():
-        children.setdefault(j.parent, []).append(j)
-    out, stack = [], list(reversed(children.get(tree.root, [])))
-    while stack:
-        j = stack.pop()
-        out.append(j)
-        stack.extend(reversed(children.get(j.child, [])))
-    return out
 
 
 def _se3(T: np.ndarray) -> pin.SE3:

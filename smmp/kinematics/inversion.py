@@ -28,7 +28,7 @@ import numpy as np
 
 from smmp.errors import SmmpError
 from smmp.kinematics.se3 import inv
-from smmp.kinematics.tree import Joint, KinematicTree, Link
+from smmp.kinematics.tree import Joint, KinematicTree, Link, preorder
 
 HELPER_LINK_SUFFIX = "/frame"
 HELPER_JOINT_SUFFIX = "/offset"
@@ -50,7 +50,7 @@ def invert_tree(tree: KinematicTree, new_root: str) -> KinematicTree:
     out = KinematicTree(name=tree.name, root=new_root)
     for link in links.values():
         out.add_link(link)
-    for j in _preorder(joints, new_root):
+    for j in preorder(joints, new_root):
         out.add_joint(j)
     return out
 
@@ -95,16 +95,3 @@ def _drop_helpers(joints: list[Joint], links: dict[str, Link]) -> list[Joint]:
             joints = [merged if j is k else j for j in joints if j is not p]
             del links[name]
     return joints
-
-
-def _preorder(joints: list[Joint], root: str) -> list[Joint]:
-    """Depth-first, parent-first order; at each link the children keep list order."""
-    children: dict[str, list[Joint]] = {}
-    for j in joints:
-        children.setdefault(j.parent, []).append(j)
-    out, stack = [], list(reversed(children.get(root, [])))
-    while stack:
-        j = stack.pop()
-        out.append(j)
-        stack.extend(reversed(children.get(j.child, [])))
-    return out

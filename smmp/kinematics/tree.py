@@ -112,3 +112,17 @@ class KinematicTree:
 
     def moving_joints(self) -> list[Joint]:
         return [j for j in self.joints.values() if j.type != "fixed"]
+
+
+def preorder(joints: list[Joint], root: str) -> list[Joint]:
+    """Depth-first, parent-first order of ``joints`` from link ``root``; at each link the
+    children keep list order (so a tree's joints can be added to a builder in order)."""
+    children: dict[str, list[Joint]] = {}
+    for j in joints:
+        children.setdefault(j.parent, []).append(j)
+    out, stack = [], list(reversed(children.get(root, [])))
+    while stack:
+        j = stack.pop()
+        out.append(j)
+        stack.extend(reversed(children.get(j.child, [])))
+    return out

@@ -1,6 +1,6 @@
 """Benchmark of the SQP core on a synthetic mobile-manipulator-like problem.
 
-    python -m smmp_trajopt.bench_sqp [--T 30] [--repeats 5] [--min-trust 1e-3]
+    python -m smmp.optim.bench_sqp [--T 30] [--repeats 5] [--min-trust 1e-3]
 
 T waypoints × 12 DoF (x, y, yaw, nine "arm" joints). A planar 3-link arm hangs off the
 base (yaw + the first three arm joints); its base point and three link ends are the
@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-from smmp_trajopt.sqp import (
+from smmp.optim.sqp import (
     ConstraintGroup,
     SparsityPattern,
     SQPProblem,
