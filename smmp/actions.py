@@ -17,13 +17,13 @@ import numpy as np
 from smmp.errors import SmmpError
 from smmp.kinematics import se3
 from smmp.kinematics.akr import GraspedObject, build_robot_akr
-from smmp.motion import JointGoal, MotionProblem, PoseGoal, TaskGoal
+from smmp.binding import Action
+from smmp.motion import JointGoal, MotionProblem, PoseGoal, SceneContext, TaskGoal
 from smmp.world import Held, WorldState, footprint_obstacles, half_extents, object_link_poses, static_geometry
 
-VERBS = ("pick-akr", "place-akr")
 GRASP_TOLERANCE = 0.01  # m, end effector at the grasp pose
 GRASP_ANGLE_TOLERANCE = 0.05  # rad
-BASE_WEIGHTS = (2.0, 2.0, 0.5)  # REFERENCE.md: key-configuration travel weights
+BASE_WEIGHTS = (2.0, 2.0, 0.5)  # key-configuration travel weights (docs/reference-setup.md)
 ARM_WEIGHTS = (5.0, 1.0, 1.0, 1.0, 1.0, 1.0)
 SEED_REACH = (0.3, 1.0)  # m: IK base seeds in this annulus around the target
 GRID_RESOLUTION = 0.15
@@ -31,36 +31,14 @@ GRID_CLEARANCE = 0.05  # m added to the base's half width for the occupancy grid
 
 
 @dataclass(frozen=True)
-class ActionSpec:
-    verb: str
-    object: str
-    param: str  # grasp name (pick) or goal name (place)
-
-    def __str__(self) -> str:
-        return f"{self.verb}({self.object}, {self.param})"
-
-
-@dataclass
 class PlanningSettings:
+    """How the orchestrator plans every action, the same for every method."""
+
     safety_distance: float = 0.03
     time_budget: float = 30.0  # per action, seconds
     contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
     goal_tries: int = 2  # goal configurations tried per visit of an action, best first (paper: retries per action)
     backtracks: int = 2  # times per plan a failed action may send the previous one to its next goal
-
-
-def parse_action(problem, verb: str, args) -> ActionSpec:
-    if verb not in VERBS:
-        raise SmmpError(f"{problem.scene_file}: action {verb!r}: supported actions are {', '.join(VERBS)}")
-    if len(args) != 2:
-        raise SmmpError(f"{problem.scene_file}: action {verb} {' '.join(args)}: expected 2 arguments (object, grasp|goal)")
-    obj = problem.object(args[0])
-    table = obj.grasps if verb == "pick-akr" else obj.goals
-    if args[1] not in table:
-        what = "grasp" if verb == "pick-akr" else "goal"
-        raise SmmpError(f"{problem.scene_file}: action {verb} {args[0]} {args[1]}: object {args[0]!r} has no {what} "
-                        f"{args[1]!r} (has: {', '.join(table) or 'none'})")
-    return ActionSpec(verb, args[0], args[1])
 
 
 def _ee_rigid_group(tree, ee_link: str) -> list[str]:
@@ -109,11 +87,12 @@ def _robot_values(akr, q) -> dict[str, float]:
     return {names[i]: float(q[i]) for i in idx}
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class ActionProblem:
-    """A motion problem plus what goal selection needs to know about it."""
+    """One action in one world: its motion problem plus what goal selection needs to know
+    about it. Built once by :func:`build_action_problem`, never changed."""
 
-    spec: ActionSpec
+    action: Action
     problem: MotionProblem
     target_xy: np.ndarray
     fixed: dict[int, float]
@@ -123,68 +102,67 @@ class ActionProblem:
     carried_base: tuple[float, float, float] | None = None  # base pose moved rigidly with the grasped link
 
 
-def build_action_problem(problem, world: WorldState, spec: ActionSpec, settings: PlanningSettings,
-                         seed: int = 0) -> ActionProblem:
+def build_action_problem(problem, world: WorldState, action: Action, settings: PlanningSettings) -> ActionProblem:
     robot = problem.robot
-    obj = problem.object(spec.object)
+    obj = problem.object(action.object)
     seed_reach = SEED_REACH
     carried = None
-    if spec.verb == "pick-akr":
+    if action.verb == "pick-akr":
         if world.held is not None:
-            raise SmmpError(f"{spec}: the gripper already holds {world.held.object!r}")
-        grasp = obj.grasps[spec.param]
+            raise SmmpError(f"{action}: the gripper already holds {world.held.object!r}")
+        grasp = obj.grasps[action.param]
         static = static_geometry(problem, world)
-        statics_of_link = [n for n, _, _ in static if n.startswith(f"{spec.object}/{grasp.link}/")]
+        statics_of_link = [n for n, _, _ in static if n.startswith(f"{action.object}/{grasp.link}/")]
         disabled = [(g, s) for g in _ee_rigid_group(robot.tree, robot.ee_link) for s in statics_of_link]
         akr = build_robot_akr(robot, static=static, disabled_pairs=disabled)
-        T_goal = object_link_poses(problem, world, spec.object)[grasp.link] @ grasp.pose
+        T_goal = object_link_poses(problem, world, action.object)[grasp.link] @ grasp.pose
         goal: TaskGoal = PoseGoal(robot.ee_link, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
         target_xy = T_goal[:2, 3]
         q_start = akr.named_q(world.robot)
         fixed: dict[int, float] = {}
     else:
         held = world.held
-        if held is None or held.object != spec.object:
-            raise SmmpError(f"{spec}: the gripper must hold {spec.object!r} first (pick-akr)")
-        g = obj.goals[spec.param]
-        static = static_geometry(problem, world, exclude=(spec.object,))
+        if held is None or held.object != action.object:
+            raise SmmpError(f"{action}: the gripper must hold {action.object!r} first (pick-akr)")
+        g = obj.goals[action.param]
+        static = static_geometry(problem, world, exclude=(action.object,))
         attachment = GraspedObject(
-            tree=obj.tree, root_pose=world.object_poses[spec.object], joint_values=world.object_joints[spec.object],
+            tree=obj.tree, root_pose=world.object_poses[action.object], joint_values=world.object_joints[action.object],
             grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
         akr = build_robot_akr(robot, obj=attachment, static=static)
-        q_start = akr.named_q({**world.robot, **world.object_joints[spec.object]})
+        q_start = akr.named_q({**world.robot, **world.object_joints[action.object]})
         akr = _exempt_resting_contacts(akr, q_start, settings.contact_margin, robot, attachment, static)
         names = akr.compiled.joint_names
         if g.kind == "joints":
             goal = JointGoal(tuple(g.joints), tuple(g.joints.values()), g.tolerance)
             fixed = {names.index(j): v for j, v in g.joints.items()}
-            target_xy = _grasped_at(problem, world, spec.object, held.link, g.joints)
-            carried = _carried_base(problem, world, spec.object, held.link, g.joints)
+            target_xy = _grasped_at(problem, world, action.object, held.link, g.joints)
+            carried = _carried_base(problem, world, action.object, held.link, g.joints)
         else:
             goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
             fixed = {}
             target_xy = g.pose[:2, 3]
             # a tool's goal link is away from the hand: seed the base that much further out
-            poses = object_link_poses(problem, world, spec.object)
+            poses = object_link_poses(problem, world, action.object)
             extra = float(np.linalg.norm(poses[g.link][:2, 3] - poses[held.link][:2, 3]))
             seed_reach = (SEED_REACH[0], SEED_REACH[1] + extra)
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
-    mp = MotionProblem(action=str(spec), akr=akr, q_start=q_start, goal=goal,
-                       safety_distance=settings.safety_distance, time_budget=settings.time_budget,
-                       grid=base_grid(problem, static), seed=seed, base_region=base_region(obj, spec))
-    return ActionProblem(spec, mp, np.asarray(target_xy, dtype=float), fixed, weights,
+    scene = SceneContext(grid=base_grid(problem, static), base_region=base_region(obj, action))
+    mp = MotionProblem(action=str(action), akr=akr, q_start=q_start, goal=goal,
+                       safety_distance=settings.safety_distance, scene=scene)
+    return ActionProblem(action, mp, np.asarray(target_xy, dtype=float), fixed, weights,
                          seed_reach, base_pose_checker(problem, static), carried)
 
 
-def base_region(obj, spec: ActionSpec):
+def base_region(obj, action: Action):
     """The baselines' base-pose region of an action (docs/problem-format.md): ``reach`` for
     pick-akr; for place-akr the region whose ``goal`` is the action's goal, else ``final``."""
-    if spec.verb == "pick-akr":
+    if action.verb == "pick-akr":
         return obj.regions.get("reach")
     for r in obj.regions.values():
-        if r.goal == spec.param:
+        if r.goal == action.param:
             return r
     return obj.regions.get("final")
 
@@ -225,16 +203,16 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
     """The world at the end of ``ap``'s trajectory, ending at ``q_final``."""
     akr = ap.problem.akr
     w = world.with_robot(_robot_values(akr, q_final))
-    spec = ap.spec
-    if spec.verb == "pick-akr":
-        grasp = problem.object(spec.object).grasps[spec.param]
+    action = ap.action
+    if action.verb == "pick-akr":
+        grasp = problem.object(action.object).grasps[action.param]
         T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
-        T_link = object_link_poses(problem, w, spec.object)[grasp.link]
-        w.held = Held(spec.object, spec.param, grasp.link, se3.inv(T_ee) @ T_link)
+        T_link = object_link_poses(problem, w, action.object)[grasp.link]
+        w.held = Held(action.object, action.param, grasp.link, se3.inv(T_ee) @ T_link)
     else:
-        obj = problem.object(spec.object)
-        w.object_joints[spec.object].update(akr.object_values(q_final))
+        obj = problem.object(action.object)
+        w.object_joints[action.object].update(akr.object_values(q_final))
         if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
-            w.object_poses[spec.object] = akr.compiled.link_pose(q_final, obj.tree.root)
+            w.object_poses[action.object] = akr.compiled.link_pose(q_final, obj.tree.root)
         w.held = None
     return w

@@ -213,7 +213,7 @@ class OccupancyGrid:
     ) -> "OccupancyGrid":
         """Evaluate ``is_blocked`` once on all cell centres (one vectorised call).
 
-        The default resolution is the authors' 0.15 m (REFERENCE.md). The grid covers
+        The default resolution is the authors' 0.15 m (docs/reference-setup.md). The grid covers
         ``[lower, upper]`` with ``ceil((upper − lower) / resolution)`` cells per axis.
         """
         lower = np.asarray(lower, float).reshape(2)

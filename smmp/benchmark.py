@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -71,32 +70,30 @@ def summary_row(result: dict) -> dict:
     return row
 
 
+def failed_trial(trial: Trial, reason: str, kind: str = "error") -> dict:
+    """The result of a trial that ended before a plan result existed (bad input, crash)."""
+    return {"problem": Path(trial.problem).name, "method": trial.stack_name, "seed": trial.seed, "start": None,
+            "success": False, "failure": kind, "failure_kind": kind, "failure_reason": reason,
+            "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
+
+
 def run_trial(trial: Trial, stack_spec: dict, time_budget: float | None) -> dict:
-    """Run one trial (in this or a worker process); returns the full result dict."""
+    """Run one trial (in this or a worker process) through :class:`smmp.Planner`; returns
+    the full result dict."""
     from smmp.actions import PlanningSettings
-    from smmp.orchestrator import plan_problem
-    from smmp.problem import load_problem
+    from smmp.planner import Planner
     from smmp.registry import default_registry
-    from smmp.stack import stack_from_dict
-    from smmp.tasks import actions_for
+    from smmp.stack import Stack, stack_from_dict
 
     registry = default_registry()
     stack = stack_from_dict(stack_spec["data"], registry, stack_spec["where"])
-    stack = type(stack)(trial.stack_name, stack.choices)
-    problem = load_problem(trial.problem)
-    settings = PlanningSettings()
-    if time_budget is not None:
-        settings.time_budget = time_budget
+    settings = PlanningSettings() if time_budget is None else replace(PlanningSettings(), time_budget=time_budget)
     try:
-        actions, task_plan = actions_for(problem, stack, registry)
-        result = plan_problem(problem, stack, registry, seed=trial.seed, settings=settings,
-                              actions=actions, task_plan=task_plan).to_dict()
-    except SmmpError as exc:  # e.g. the task planner found no plan: a failed trial, not a crash
-        result = {"problem": problem.name, "method": trial.stack_name, "seed": trial.seed, "start": None,
-                  "success": False, "failure_reason": str(exc), "planning_time_s": 0.0,
-                  "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
-    result["method"] = trial.stack_name
-    return result
+        planner = Planner(trial.problem, stack=Stack(trial.stack_name, stack.choices), settings=settings,
+                          registry=registry)
+        return planner.plan(seed=trial.seed).to_dict()
+    except SmmpError as exc:  # e.g. a refiner that needs what the problem lacks: a failed trial, not a crash
+        return failed_trial(trial, str(exc))
 
 
 def _store(out_dir: Path, result: dict) -> dict:
@@ -143,10 +140,7 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
             try:
                 result = fut.result()
             except Exception as exc:  # a crashed worker: recorded as a failed trial
-                result = {"problem": Path(t.problem).name, "method": t.stack_name, "seed": t.seed, "start": None,
-                          "success": False, "failure_reason": f"crash: {type(exc).__name__}: {exc}",
-                          "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0,
-                          "actions": [], "steps": []}
+                result = failed_trial(t, f"crash: {type(exc).__name__}: {exc}", kind="crash")
             report(_store(out_dir, result))
     return rows
 
@@ -162,18 +156,6 @@ def _p90(xs):
     return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
 
 
-def failure_kind(reason: str) -> str:
-    """A short label for a plan's failure reason: the action verb and the reason's head,
-    e.g. ``place-akr: no solution within`` or ``pick-akr: collision``."""
-    if "task planning" in reason:
-        return "task planning"
-    action, sep, rest = reason.partition("): ")
-    verb = action.split("(")[0] if sep else ""
-    text = rest if sep else reason
-    head = re.split(r"[:(0-9]", text, maxsplit=1)[0].strip() or "unknown"
-    return f"{verb}: {head}" if verb else head
-
-
 def summarise(rows: list[dict]) -> list[dict]:
     """One row per (problem, method): success rate and medians (efforts over successes)."""
     groups: dict[tuple[str, str], list[dict]] = {}
@@ -186,7 +168,7 @@ def summarise(rows: list[dict]) -> list[dict]:
         reasons: dict[str, int] = {}
         for r in rs:
             if not r["success"]:
-                key = failure_kind(r["failure_reason"])
+                key = r.get("failure_kind") or "unknown"
                 reasons[key] = reasons.get(key, 0) + 1
         out.append({
             "problem": problem, "method": method, "trials": len(rs), "successes": len(ok),

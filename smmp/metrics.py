@@ -1,4 +1,4 @@
-"""Trajectory metrics as the paper's authors computed them (REFERENCE.md, "Metrics").
+"""Trajectory metrics as the paper's authors computed them (docs/reference-setup.md, "Metrics").
 
 Base effort: sum of L1 norms of consecutive base (x, y) differences, yaw excluded.
 Arm effort: sum over arm joints of cumulative absolute joint displacement.

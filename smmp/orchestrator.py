@@ -8,69 +8,98 @@ action ends the plan, and its reason is the plan's reason.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
-from typing import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from smmp.actions import ActionSpec, PlanningSettings, apply_action, build_action_problem
+from smmp.actions import ActionProblem, PlanningSettings, apply_action, build_action_problem
+from smmp.binding import Action
 from smmp.errors import SmmpError
 from smmp.ik import base_seeder
 from smmp.kinematics.akr import build_robot_akr
 from smmp.kinematics.collision import close_pairs
 from smmp.metrics import arm_effort, base_effort
-from smmp.motion import Deadline, Trajectory
+from smmp.motion import Deadline, Failure, MotionQuery, MotionResult, Trajectory
 from smmp.refine import GoalRequest
 from smmp.validate import validate
-from smmp.world import WorldState, initial_world, static_geometry
+from smmp.world import WorldState, base_pose_values, initial_world, static_geometry
 
 START_CLEARANCE = 0.05  # m: sampled starts keep this distance from every obstacle
 START_TRIES = 2000
 
 
-@dataclass
+RESULT_VERSION = 1  # of the result file's layout (PlanResult.to_dict)
+
+
+@dataclass(frozen=True, eq=False)
 class StepRecord:
-    action: str
+    """How one action went: success or a :class:`Failure` kind with its text, the time
+    spent per stage, efforts, the trajectory (when there is one) and the components' info."""
+
+    action: Action
     success: bool
+    failure: Failure | None = None
     failure_reason: str = ""
-    timings: dict = field(default_factory=dict)
+    timings: Mapping[str, float] = field(default_factory=dict)
     base_effort_m: float = 0.0
     arm_effort_rad: float = 0.0
     trajectory: Trajectory | None = None
-    info: dict = field(default_factory=dict)
+    info: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         return {
-            "action": self.action, "success": self.success, "failure_reason": self.failure_reason,
+            "action": str(self.action), "verb": self.action.verb, "object": self.action.object,
+            "param": self.action.param, "success": self.success,
+            "failure": self.failure.value if self.failure else None, "failure_reason": self.failure_reason,
             "timings": {k: round(v, 6) for k, v in self.timings.items()},
             "base_effort_m": self.base_effort_m, "arm_effort_rad": self.arm_effort_rad,
-            "info": self.info, "trajectory": self.trajectory.to_dict() if self.trajectory else None,
+            "info": dict(self.info), "trajectory": self.trajectory.to_dict() if self.trajectory else None,
         }
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class PlanResult:
+    """A whole plan: the problem (name, folder, content hash), the stack, the start, every
+    action's :class:`StepRecord` and the totals. ``failure`` is the first failed step's kind."""
+
     problem: str
+    problem_path: str
+    problem_hash: str
     method: str
     seed: int
-    start: tuple[float, float, float]
-    success: bool = False
+    start: tuple[float, float, float] | None
+    success: bool
+    failure: Failure | None = None
     failure_reason: str = ""
     planning_time_s: float = 0.0
     base_effort_m: float = 0.0
     arm_effort_rad: float = 0.0
-    actions: list[str] = field(default_factory=list)
-    task_plan: dict = field(default_factory=dict)
-    stack: dict = field(default_factory=dict)
-    steps: list[StepRecord] = field(default_factory=list)
+    actions: tuple[Action, ...] = ()
+    task_plan: Mapping[str, Any] = field(default_factory=dict)
+    stack: Mapping[str, Any] = field(default_factory=dict)
+    steps: tuple[StepRecord, ...] = ()
+
+    @property
+    def failure_kind(self) -> str:
+        """``verb: kind`` of the first failed action (``task-plan`` before any), or empty:
+        the label a benchmark counts."""
+        if self.success or self.failure is None:
+            return ""
+        failed_steps = [s for s in self.steps if not s.success]
+        return f"{failed_steps[0].action.verb}: {self.failure.value}" if failed_steps else self.failure.value
 
     def to_dict(self) -> dict:
         return {
-            "problem": self.problem, "method": self.method, "seed": self.seed,
-            "start": list(self.start), "success": self.success, "failure_reason": self.failure_reason,
-            "planning_time_s": round(self.planning_time_s, 6), "base_effort_m": self.base_effort_m,
-            "arm_effort_rad": self.arm_effort_rad, "actions": self.actions, "task_plan": self.task_plan,
-            "stack": self.stack, "steps": [s.to_dict() for s in self.steps],
+            "version": RESULT_VERSION,
+            "problem": self.problem, "problem_path": self.problem_path, "problem_hash": self.problem_hash,
+            "method": self.method, "seed": self.seed,
+            "start": list(self.start) if self.start is not None else None, "success": self.success,
+            "failure": self.failure.value if self.failure else None, "failure_kind": self.failure_kind,
+            "failure_reason": self.failure_reason, "planning_time_s": round(self.planning_time_s, 6),
+            "base_effort_m": self.base_effort_m, "arm_effort_rad": self.arm_effort_rad,
+            "actions": [str(a) for a in self.actions], "task_plan": dict(self.task_plan),
+            "stack": dict(self.stack), "steps": [s.to_dict() for s in self.steps],
         }
 
 
@@ -87,21 +116,21 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
     akr = build_robot_akr(robot, static=static_geometry(problem, world))
     for _ in range(START_TRIES):
         pose = problem.start.sample(rng)
-        q = akr.named_q(world.with_robot(dict(zip(("base_x", "base_y", "base_yaw"), pose))).robot)
+        q = akr.named_q(world.with_robot(base_pose_values(pose)).robot)
         if not akr.compiled.in_collision(q, 0.0) and _clear_of_obstacles(akr.compiled, q, START_CLEARANCE):
             return pose
     raise SmmpError(f"{problem.scene_file}: start: no collision-free base pose found in {START_TRIES} samples")
 
 
-def action_request(problem, actions: list[ActionSpec], i: int, world: WorldState, seed: int,
+def action_request(problem, actions: Sequence[Action], i: int, world: WorldState, seed: int,
                    settings: PlanningSettings, deadline: Deadline, depth: int = 0):
-    """The motion problem of action ``i`` in ``world`` and the refiner's request for it.
+    """The action problem of action ``i`` in ``world`` and the refiner's request for it.
 
     ``request.next_request(q)`` builds (lazily) the request of action ``i + 1`` in the world
     that ending action ``i`` at ``q`` leads to; look-ahead requests draw their own seeded
     random numbers, so looking ahead never changes what the current action samples.
     """
-    ap = build_action_problem(problem, world, actions[i], settings, seed=seed * 1000 + i)
+    ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
     seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free,
                          near=ap.carried_base)
@@ -129,44 +158,67 @@ def _alike(q: np.ndarray, ref: np.ndarray, akr) -> bool:
     return bool(close)
 
 
-def _attempt(problem, ap, backend, initialiser, q_goal, budget: float) -> tuple[StepRecord, object]:
-    """Plan and validate one action towards ``q_goal`` within ``budget`` seconds."""
+def _component_error(exc: Exception) -> str:
+    return f"{type(exc).__name__}: {exc}"
+
+
+def _attempt(ap: ActionProblem, backend, initialiser, query: MotionQuery) -> tuple[StepRecord, MotionResult | None]:
+    """Plan and validate one action towards ``query.q_goal``. A backend (or initialiser)
+    that raises ends the attempt as :attr:`Failure.ERROR`; it never takes the plan down."""
     mp = ap.problem
-    mp.q_goal = q_goal
-    mp.time_budget = budget
     t0 = time.perf_counter()
-    result = backend.solve(mp, initialiser)
+    try:
+        result = backend.solve(mp, query, initialiser)
+    except SmmpError:
+        raise
+    except Exception as exc:  # a broken component: recorded, not hidden
+        t1 = time.perf_counter()
+        return StepRecord(ap.action, False, Failure.ERROR, _component_error(exc),
+                          timings={"motion_s": t1 - t0, "validate_s": 0.0}), None
     t1 = time.perf_counter()
     check = validate(mp, result.trajectory)
     t2 = time.perf_counter()
-    step = StepRecord(str(ap.spec), check.success, timings={"motion_s": t1 - t0, "validate_s": t2 - t1})
-    step.trajectory = result.trajectory
-    step.info = {"backend": {"success": result.success, "reason": result.reason,
-                             "iterations": result.iterations, **result.info},
-                 "validation": check.checks}
+    info = {"backend": {"success": result.success, "failure": result.failure.value if result.failure else None,
+                        "reason": result.reason, "iterations": result.iterations, **result.info},
+            "validation": check.checks}
+    base = arm = 0.0
     if result.trajectory is not None:
         W = result.trajectory.waypoints
-        step.base_effort_m = base_effort(W, np.asarray(mp.akr.base_dofs[:2]))
-        step.arm_effort_rad = arm_effort(W, np.asarray(mp.akr.arm_dofs))
-    if not check.success:
-        step.failure_reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
+        base = base_effort(W, np.asarray(mp.akr.base_dofs[:2]))
+        arm = arm_effort(W, np.asarray(mp.akr.arm_dofs))
+    failure, reason = None, ""
+    if not check.success:  # the backend's own failure explains the validator's verdict best
+        failure = result.failure or check.failure
+        reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
+    step = StepRecord(ap.action, check.success, failure, reason, {"motion_s": t1 - t0, "validate_s": t2 - t1},
+                      base, arm, result.trajectory, info)
     return step, result
 
 
-def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: WorldState, seed: int,
+def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str]:
+    """The refiner's ranked goals and info, or (nothing, {}, error text) when it raised."""
+    try:
+        selection = refiner.select_goals(request)
+    except SmmpError:
+        raise
+    except Exception as exc:
+        return [], {}, _component_error(exc)
+    return list(selection.goals), dict(selection.info), ""
+
+
+def plan_actions(problem, components: "Components", actions: Sequence[Action], world: WorldState, seed: int,
                  settings: PlanningSettings, progress: Callable[[str], None] | None = None) -> list[StepRecord]:
     """Plan the actions in order. When an action's motion fails, its next-ranked goals are
     tried (``settings.goal_tries`` in all); when none works, the previous action is
     re-planned to its next goal (at most ``settings.backtracks`` times per plan). Every
     attempt gets at most ``settings.time_budget`` seconds, and all attempts together at most
     that per action of the plan."""
-    refiner = stack.create(registry, "refiner")
-    initialiser = stack.create(registry, "initialiser")
-    backend = stack.create(registry, "motion_backend")
+    refiner, initialiser, backend = components.refiner, components.initialiser, components.motion_backend
     deadline = Deadline(settings.time_budget * max(1, len(actions)))
     worlds = [world]
     steps: list[StepRecord] = []
     pending: dict[int, list] = {}  # action index -> goals not tried yet
+    refine_info: dict[int, dict] = {}
     spent: dict[int, dict] = {}  # action index -> accumulated timings of every attempt
     backtracks = 0
     i = 0
@@ -176,8 +228,9 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         t0 = time.perf_counter()
         ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
+        refine_error = ""
         if i not in pending:
-            pending[i] = list(refiner.select_goals(request))
+            pending[i], refine_info[i], refine_error = _select_goals(refiner, request)
         t2 = time.perf_counter()
         acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
         acc["build_s"] += t1 - t0
@@ -186,19 +239,25 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
         while pending[i] and tried < settings.goal_tries and not deadline.expired():
             tried += 1
             budget = min(settings.time_budget, deadline.remaining())
-            step, result = _attempt(problem, ap, backend, initialiser, pending[i].pop(0), budget)
+            query = MotionQuery(pending[i].pop(0), budget, seed * 1000 + i)
+            step, result = _attempt(ap, backend, initialiser, query)
             acc["motion_s"] += step.timings["motion_s"]
             acc["validate_s"] += step.timings["validate_s"]
             if step.success:
                 break
         if step is None:
-            reason = ("timeout: the plan's time budget is spent" if had_goals else
-                      "no IK goal: no valid goal configuration found" if acc["motion_s"] == 0
-                      else "no IK goal: every goal configuration was tried")
-            step = StepRecord(str(actions[i]), False, reason)
-        step.timings = dict(acc)
-        step.info["goals_tried"] = tried
-        step.info["backtracks"] = backtracks
+            if refine_error:
+                failure, reason = Failure.ERROR, f"refiner failed: {refine_error}"
+            elif had_goals:
+                failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent"
+            elif acc["motion_s"] == 0:
+                failure, reason = Failure.NO_GOAL, "no IK goal: no valid goal configuration found"
+            else:
+                failure, reason = Failure.NO_GOAL, "no IK goal: every goal configuration was tried"
+            step = StepRecord(actions[i], False, failure, reason)
+        step = replace(step, timings=dict(acc),
+                       info={**step.info, "refiner": refine_info.get(i, {}), "goals_tried": tried,
+                             "backtracks": backtracks})
         del steps[i:]
         steps.append(step)
         if step.success:
@@ -220,24 +279,10 @@ def plan_actions(problem, stack, registry, actions: list[ActionSpec], world: Wor
     return steps
 
 
-def plan_problem(problem, stack, registry, seed: int = 0, start=None, settings: PlanningSettings | None = None,
-                 actions: list[ActionSpec] | None = None, task_plan: dict | None = None,
-                 progress: Callable[[str], None] | None = None) -> PlanResult:
-    """Plan ``problem`` with ``stack``; ``start`` (x, y, yaw) defaults to a seeded sample."""
-    settings = settings or PlanningSettings()
-    rng = np.random.default_rng(seed)
-    start = tuple(float(v) for v in (start if start is not None else sample_start(problem, rng)))
-    t0 = time.perf_counter()
-    result = PlanResult(problem.name, stack.name, seed, start, stack=stack.to_dict(), task_plan=task_plan or {})
-    if actions is None:
-        raise SmmpError(f"{problem.scene_file}: no actions to plan")
-    result.actions = [str(a) for a in actions]
-    world = initial_world(problem, start)
-    result.steps = plan_actions(problem, stack, registry, actions, world, seed, settings, progress)
-    result.planning_time_s = time.perf_counter() - t0 + float((task_plan or {}).get("time_s", 0.0))
-    result.base_effort_m = float(sum(s.base_effort_m for s in result.steps))
-    result.arm_effort_rad = float(sum(s.arm_effort_rad for s in result.steps))
-    result.success = len(result.steps) == len(actions) and all(s.success for s in result.steps)
-    failed = [s for s in result.steps if not s.success]
-    result.failure_reason = f"{failed[0].action}: {failed[0].failure_reason}" if failed else ""
-    return result
+@dataclass(frozen=True)
+class Components:
+    """The instantiated components of a stack that plan motions (the task planner runs before)."""
+
+    refiner: Any
+    initialiser: Any
+    motion_backend: Any

@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from smmp.binding import Action, bind_action, parse_pinned
 from smmp.errors import SmmpError
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import transform
@@ -34,7 +35,6 @@ OBJECT_KINDS = ("articulated", "rigid", "tool")
 ROOT_CONSTRAINTS = ("fixed", "planar", "floating")
 DEFAULT_ROOT = {"articulated": "fixed", "rigid": "floating", "tool": "floating"}
 SHAPES = {"box": ("size",), "cylinder": ("radius", "length"), "sphere": ("radius",), "capsule": ("radius", "length")}
-ACTIONS = ("goto-akr", "pick-akr", "place-akr")
 DEFAULT_JOINT_TOLERANCE = 0.05  # rad or m
 DEFAULT_POSITION_TOLERANCE = 0.02  # m
 DEFAULT_ANGLE_TOLERANCE = 0.05  # rad
@@ -160,17 +160,6 @@ class Scene:
     objects: dict[str, SceneObject] = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
-class Action:
-    """A pinned action such as ``pick-akr door handle``: ``name`` and its arguments."""
-
-    name: str
-    args: tuple[str, ...]
-
-    def __str__(self) -> str:
-        return " ".join((self.name, *self.args))
-
-
 @dataclass
 class Problem:
     name: str
@@ -180,7 +169,7 @@ class Problem:
     scene: Scene
     start: Region
     pddl: Path | None = None  # the task layer's PDDL problem (reserved; read by task planners)
-    actions: list[Action] | None = None  # pinned action sequence, used until task planning runs
+    actions: tuple[Action, ...] | None = None  # pinned action sequence (None: planned from the PDDL)
     description: str = ""
 
     def object(self, name: str) -> SceneObject:
@@ -441,32 +430,11 @@ class _Loader:
         return Goal(name, tolerance=tol, link=link, pose=self.pose(t, fld), position_only="rpy" not in t,
                     angle_tolerance=ang)
 
-    def actions(self, v, objects: dict[str, SceneObject]) -> list[Action]:
+    def actions(self, v, objects: dict[str, SceneObject]) -> tuple[Action, ...]:
         if not isinstance(v, list):
             self.fail("actions", f"expected a list of strings such as \"pick-akr door handle\", got {_show(v)}")
-        out = []
-        for i, s in enumerate(v):
-            fld = f"actions[{i}]"
-            words = self.string(s, fld).split()
-            name, args = words[0], tuple(words[1:])
-            if name not in ACTIONS:
-                self.fail(fld, f"unknown action '{name}'; allowed: {', '.join(ACTIONS)}")
-            if not args or args[0] not in objects:
-                self.fail(fld, f"'{s}': first argument must be an object (objects: {', '.join(objects) or 'none'})")
-            obj = objects[args[0]]
-            if name == "pick-akr":
-                self.action_arg(fld, s, args, "grasp", obj.grasps)
-            elif name == "place-akr":
-                self.action_arg(fld, s, args, "goal", obj.goals)
-            elif len(args) > 2 or (len(args) == 2 and args[1] not in {**obj.grasps, **obj.regions}):
-                self.fail(fld, f"'{s}': expected 'goto-akr <object> [<grasp or region>]'")
-            out.append(Action(name, args))
-        return out
-
-    def action_arg(self, fld, s, args, what, table):
-        if len(args) != 2 or args[1] not in table:
-            self.fail(fld, f"'{s}': expected '<action> {args[0]} <{what}>' with {what} one of: "
-                           f"{', '.join(table) or 'none'}")
+        return tuple(bind_action(parse_pinned(self.string(s, f"actions[{i}]")), objects,
+                                 where=f"{self.file}: actions[{i}]") for i, s in enumerate(v))
 
 
 def _show(v: Any) -> str:

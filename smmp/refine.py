@@ -9,8 +9,8 @@ plain-data contract between them and the orchestrator.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable, Optional, Protocol
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Optional, Protocol
 
 import numpy as np
 
@@ -22,19 +22,30 @@ from smmp.motion import Deadline, MotionProblem
 ENOUGH_GOALS = 2  # after a third of the tries, this many goals suffice
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class GoalRequest:
+    """What a refiner is asked. ``rng`` is the request's own seeded scratch generator."""
+
     problem: MotionProblem
-    seeder: Callable[[np.random.Generator], np.ndarray]
+    seeder: Callable[[np.random.Generator], np.ndarray] | None
     rng: np.random.Generator
-    weights: np.ndarray  # per AKR DoF: cost of travel (REFERENCE: base [2, 2, 0.5], arm [5, 1, ...])
+    weights: np.ndarray  # per AKR DoF: cost of travel (docs/reference-setup.md: base [2, 2, 0.5], arm [5, 1, ...])
     deadline: Deadline
     next_request: Optional[Callable[[np.ndarray], Optional["GoalRequest"]]] = None
 
 
+@dataclass(frozen=True, eq=False)
+class GoalSelection:
+    """A refiner's answer: goal configurations best first (empty: none found), and what
+    the refiner wants to report (tries, solutions, layers looked ahead)."""
+
+    goals: tuple[np.ndarray, ...]
+    info: Mapping[str, Any] = field(default_factory=dict)
+
+
 class Refiner(Protocol):
-    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
-        """Goal configurations for ``request.problem``, best first (empty: none found).
+    def select_goals(self, request: GoalRequest) -> GoalSelection:
+        """Goal configurations for ``request.problem``, best first.
 
         The orchestrator plans to the first and falls back to the next ones when motion
         planning fails (``PlanningSettings.goal_tries``)."""
@@ -55,7 +66,7 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
     problem = request.problem
     akr = problem.akr
     start_xy = problem.q_start[akr.base_dofs[:2]]
-    grid = problem.grid
+    grid = problem.scene.grid
 
     def reachable(q: np.ndarray) -> bool:
         return (grid is None or grid.reachable(start_xy, q[akr.base_dofs[:2]])) and base_clear(akr, q, base_clearance)

@@ -15,7 +15,7 @@ planner uses the same ones.
 ``mobile_ur5e`` — the simulated platform of the paper (Husky-sized base, UR5e, Robotiq 2F-85):
 
 - base box 0.99 x 0.67 x 0.39 m (Clearpath Husky outer dimensions), from the floor to 0.39 m;
-  the base frame is at its centre at z = 0.145 m (REFERENCE.md), so the box spans
+  the base frame is at its centre at z = 0.145 m (docs/reference-setup.md), so the box spans
   z in [-0.145, 0.245] in the base frame. The base is treated as omnidirectional (paper,
   "Simulation Setup").
 - UR5e mounted at the base's rotation centre on its top (base frame z = 0.245), unrotated:
@@ -23,7 +23,7 @@ planner uses the same ones.
   Universal Robots: d1 = 0.1625, a2 = -0.425, a3 = -0.3922, d4 = 0.1333, d5 = 0.0997,
   d6 = 0.0996, alpha = (pi/2, 0, 0, pi/2, -pi/2, 0). Joint i sits at
   ``Tz(d_{i-1}) Tx(a_{i-1}) Rx(alpha_{i-1})`` in the previous link and rotates about its z.
-  Limits [-pi, pi] and 3.14 rad/s for every joint (REFERENCE.md).
+  Limits [-pi, pi] and 3.14 rad/s for every joint (docs/reference-setup.md).
 - arm collision geometry: one capsule per moving link, radii 0.075 (shoulder), 0.06 (upper
   arm, 0.138 m shoulder offset along the joint axis as on the real arm), 0.05 (forearm),
   0.045 (wrists).
@@ -157,7 +157,7 @@ def dh_origin(d: float, a: float, alpha: float) -> np.ndarray:
 # -- the mobile UR5e ----------------------------------------------------------------------
 
 HUSKY_SIZE = (0.99, 0.67, 0.39)  # Clearpath Husky outer dimensions (m)
-BASE_FRAME_HEIGHT = 0.145  # REFERENCE.md: the base frame sits at z = 0.145 m
+BASE_FRAME_HEIGHT = 0.145  # docs/reference-setup.md: the base frame sits at z = 0.145 m
 ARM_MOUNT_Z = HUSKY_SIZE[2] - BASE_FRAME_HEIGHT  # top of the base box, in the base frame
 GRIPPER_TCP = 0.15  # flange to the tcp (between the fingers)
 

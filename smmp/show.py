@@ -83,13 +83,12 @@ def frames(problem, result: dict) -> list[Frame]:
                 objects += _shapes(obj.tree, object_link_poses(problem, world, name))
             out.append(Frame(i, step["action"], np.array([base.get("base_x", 0), base.get("base_y", 0),
                                                          base.get("base_yaw", 0)]), _shapes(robot.tree, rposes), objects))
-        if step["action"].startswith("pick-akr") and step["success"]:
-            obj_name = step["action"][len("pick-akr("):].split(",")[0].strip()
-            grasp = step["action"].split(",")[1].strip(" )")
-            link = problem.object(obj_name).grasps[grasp].link
+        if step["verb"] == "pick-akr" and step["success"]:
+            obj_name = step["object"]
+            link = problem.object(obj_name).grasps[step["param"]].link
             T_link = object_link_poses(problem, world, obj_name)[link]
             held = (obj_name, link, inv(rposes[robot.ee_link]) @ T_link)
-        elif step["action"].startswith("place-akr"):
+        elif step["verb"] == "place-akr":
             held = None
     return out
 

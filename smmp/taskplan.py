@@ -109,11 +109,10 @@ def create_task_planner(name: str = "fast-downward", params: dict | None = None,
 
 
 def domains_dir() -> Path:
-    """The directory holding smmp's PDDL domains (``domains/`` next to the package)."""
-    here = Path(__file__).resolve().parent.parent / "domains"
-    if not here.is_dir():
-        raise SmmpError(f"{here}: PDDL domain directory not found (is smmp installed from a source checkout?)")
-    return here
+    """The directory holding smmp's PDDL domains (installed with the package)."""
+    from smmp.locate import shipped_domains_dir
+
+    return shipped_domains_dir()
 
 
 def domain_path(name: str) -> Path:

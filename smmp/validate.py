@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from smmp.goals import goal_error, goal_reached
-from smmp.motion import MotionProblem, Trajectory
+from smmp.motion import Failure, MotionProblem, Trajectory
 
 LIMIT_TOL = 1e-6
 START_TOL = 1e-6
@@ -31,11 +31,19 @@ CHAIN_TOL_DENSE = 2e-2
 MAX_RESOLUTION = 0.02
 
 
-@dataclass
+@dataclass(frozen=True)
 class Validation:
+    """The verdict: success, or the :class:`~smmp.motion.Failure` kind and its text;
+    ``checks`` records what was measured (samples, worst chain error, goal error)."""
+
     success: bool
+    failure: Failure | None = None
     reason: str = ""
     checks: dict = field(default_factory=dict)
+
+
+def _fail(failure: Failure, reason: str, checks: dict | None = None) -> Validation:
+    return Validation(False, failure, reason, checks or {})
 
 
 def sampling_resolution(safety_distance: float) -> float:
@@ -76,20 +84,20 @@ def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
     akr = problem.akr
     compiled = akr.compiled
     if traj is None or len(traj.waypoints) == 0:
-        return Validation(False, "no trajectory")
+        return _fail(Failure.INVALID, "no trajectory")
     W = np.asarray(traj.waypoints, dtype=float)
     if list(traj.joint_names) != list(compiled.joint_names) or W.ndim != 2 or W.shape[1] != len(compiled.joint_names):
-        return Validation(False, "trajectory joints do not match the AKR")
+        return _fail(Failure.INVALID, "trajectory joints do not match the AKR")
     if not np.all(np.isfinite(W)):
-        return Validation(False, "trajectory has non-finite values")
+        return _fail(Failure.INVALID, "trajectory has non-finite values")
     checks: dict = {"waypoints": len(W)}
     if np.max(np.abs(W[0] - problem.q_start)) > START_TOL:
-        return Validation(False, "trajectory does not start at the start configuration", checks)
+        return _fail(Failure.START, "trajectory does not start at the start configuration", checks)
     lo, hi = compiled.lower, compiled.upper
     over = np.maximum(W - hi, lo - W).max(axis=0)
     if np.max(over) > LIMIT_TOL:
         j = int(np.argmax(over))
-        return Validation(False, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
+        return _fail(Failure.LIMITS, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
 
     resolution = sampling_resolution(problem.safety_distance)
     has_chain = akr.chain_dim > 0
@@ -103,14 +111,14 @@ def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
             worst_chain = max(worst_chain, err)
             if err > tol:
                 checks.update(samples=samples, chain_error=err)
-                return Validation(False, f"chain constraint: error {err:.3g} at waypoint {t:.2f} (tol {tol:g})", checks)
+                return _fail(Failure.CHAIN, f"chain constraint: error {err:.3g} at waypoint {t:.2f} (tol {tol:g})", checks)
         pair = colliding_pair(compiled, q)
         if pair is not None:
             checks.update(samples=samples)
-            return Validation(False, f"collision: {pair} at waypoint {t:.2f}", checks)
+            return _fail(Failure.COLLISION, f"collision: {pair} at waypoint {t:.2f}", checks)
     checks.update(samples=samples, chain_error=worst_chain, resolution=resolution)
     err, ang = goal_error(akr, W[-1], problem.goal)
     checks.update(goal_error=err, goal_angle_error=ang)
     if not goal_reached(akr, W[-1], problem.goal):
-        return Validation(False, f"goal: error {err:.3g} (tol {problem.goal.tolerance:g}), angle {ang:.3g}", checks)
-    return Validation(True, "", checks)
+        return _fail(Failure.GOAL, f"goal: error {err:.3g} (tol {problem.goal.tolerance:g}), angle {ang:.3g}", checks)
+    return Validation(True, None, "", checks)

@@ -7,29 +7,23 @@ trajectories are in the action's AKR (base, arm and object joints).
 import numpy as np
 import pytest
 
-from smmp.actions import PlanningSettings, build_action_problem, parse_action
+from smmp import Action, Failure, Planner, PlanningSettings
 from smmp.motion import Deadline
-from smmp.orchestrator import plan_problem
-from smmp.problem import load_problem
 from smmp.refine import GoalRequest
 from smmp.registry import default_registry
 from smmp.stack import stack_from_dict
-from smmp.world import initial_world
 from smmp_baselines.region import RegionGoal
 from smmp_baselines.steps import fixed_step, nudge_offsets, remaining_step, walk
-
-from .conftest import ROOT
 
 DOOR_START = (-1.23, -1.38, 0.0)
 # small budgets: the tests check behaviour, not success rates
 FAST = {"ik_attempts": 20, "smooth_iterations": 20}
 FAST_BL2 = {**FAST, "nudges": 6, "nudge_attempts": 3}
-KNOWN_FAILURES = ("no-ik", "timeout", "no-base-path", "collision", "chain constraint", "goal", "joint limit")
 
 
 @pytest.fixture(scope="module")
 def door():
-    return load_problem(ROOT / "problems" / "door_corridor")
+    return Planner("door_corridor").problem
 
 
 @pytest.fixture(scope="module")
@@ -39,9 +33,8 @@ def registry():
 
 def plan(problem, registry, method, params, seed=0, start=DOOR_START):
     stack = stack_from_dict({"method": method, "motion_backend": params}, registry, "test")
-    actions = [parse_action(problem, "pick-akr", ("door", "handle")), parse_action(problem, "place-akr", ("door", "opened"))]
-    return plan_problem(problem, stack, registry, seed=seed, start=start,
-                        settings=PlanningSettings(time_budget=6.0), actions=actions)
+    return Planner(problem, stack=stack, settings=PlanningSettings(time_budget=6.0), registry=registry).plan(
+        seed=seed, start=start)
 
 
 @pytest.fixture(scope="module")
@@ -53,10 +46,10 @@ def door_bl1(door, registry):
 def test_baselines_give_the_validator_trajectories_in_the_akr_of_each_action(door, registry, door_bl1, method):
     result = door_bl1 if method == "bl1" else plan(door, registry, "bl2", FAST_BL2)
     assert result.steps, "no step was planned"
-    assert result.success or any(k in result.failure_reason for k in KNOWN_FAILURES), result.failure_reason
+    assert result.success or result.failure is not Failure.ERROR, result.failure_reason
     pick = result.steps[0]
-    assert pick.action == "pick-akr(door, handle)" and pick.trajectory is not None
-    assert pick.trajectory.joint_names[:3] == ["base_x", "base_y", "base_yaw"]
+    assert pick.action == Action("pick-akr", "door", "handle") and pick.trajectory is not None
+    assert pick.trajectory.joint_names[:3] == ("base_x", "base_y", "base_yaw")
     assert "validation" in pick.info
     if len(result.steps) > 1:  # the opening: base, arm and the door's hinge, judged with the chain constraint
         place = result.steps[1]
@@ -121,25 +114,24 @@ def test_bl2_gives_up_after_its_nudges():
 
 
 def test_region_refiner_samples_base_goals_inside_the_reach_region(door):
-    world = initial_world(door, DOOR_START)
-    ap = build_action_problem(door, world, parse_action(door, "pick-akr", ("door", "handle")), PlanningSettings())
+    ap = Planner(door).action_problem(0, start=DOOR_START)
     mp = ap.problem
     region = door.object("door").regions["reach"]
-    assert mp.base_region == region
+    assert mp.scene.base_region == region
     request = GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))
     refiner = RegionGoal(max_solutions=3, max_tries=300)
     for _ in range(50):
         q = refiner.seed(request, request.rng)
         assert region.contains(*q[mp.akr.base_dofs])
     request = GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))
-    goals = refiner.select_goals(request)
+    goals = refiner.select_goals(request).goals
     assert goals and all(region.contains(*g[mp.akr.base_dofs]) for g in goals)
     q = goals[0]
     from smmp.goals import goal_reached
 
     assert goal_reached(mp.akr, q, mp.goal) and not mp.akr.compiled.in_collision(q)
     again = RegionGoal(max_solutions=3, max_tries=300).select_goals(
-        GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0)))[0]
+        GoalRequest(mp, None, np.random.default_rng(5), ap.weights, Deadline(20.0))).goals[0]
     np.testing.assert_array_equal(q, again)
 
 
@@ -147,4 +139,4 @@ def test_place_uses_the_final_region(door):
     from smmp.actions import base_region
 
     obj = door.object("door")
-    assert base_region(obj, parse_action(door, "place-akr", ("door", "opened"))) == obj.regions["final"]
+    assert base_region(obj, Action("place-akr", "door", "opened")) == obj.regions["final"]

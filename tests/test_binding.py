@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import pytest
 
-from smmp.binding import MotionRequest, bind_action, bind_plan
+from smmp.binding import Action, bind_action, bind_plan
 from smmp.errors import SmmpError
 
-PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
 
 
 @dataclass
@@ -26,21 +24,21 @@ SCENE = {"door": Obj(grasps={"handle": "GRASP"}, goals={"opened": "GOAL"}),
 def test_pick_and_place_in_the_akr_domain_layout_bind_to_grasp_and_goal():
     pick = bind_action(("pick-akr", ("robot", "door", "handle", "closed")), SCENE)
     place = bind_action(("place-akr", ("robot", "door", "opened")), SCENE)
-    assert pick == MotionRequest("pick-akr", object="door", grasp="handle", grasp_spec="GRASP",
-                                 source=("pick-akr", ("robot", "door", "handle", "closed")))
-    assert (place.object, place.goal, place.goal_spec) == ("door", "opened", "GOAL")
-    assert str(pick) == "pick-akr(door, handle)" and place.short() == ("place-akr", ("door", "opened"))
+    assert pick == Action("pick-akr", "door", "handle")
+    assert pick.source == ("pick-akr", ("robot", "door", "handle", "closed"))
+    assert (place.verb, place.object, place.param) == ("place-akr", "door", "opened")
+    assert str(pick) == "pick-akr(door, handle)" and str(place) == "place-akr(door, opened)"
 
 
 def test_the_short_form_and_lower_cased_planner_names_bind_too():
-    assert bind_action(("pick-akr", ("door", "handle")), SCENE).grasp == "handle"
+    assert bind_action(("pick-akr", ("door", "handle")), SCENE).param == "handle"
     req = bind_action(("place-akr", ("robot", "cup", "ontable")), SCENE)  # UP lower-cases names
-    assert (req.object, req.goal, req.goal_spec) == ("Cup", "onTable", "G3")
+    assert (req.object, req.param) == ("Cup", "onTable")
 
 
-def test_goto_binds_to_a_pose_name():
-    req = bind_action(("goto-akr", ("robot", "broom-rack", "home")), SCENE)
-    assert req.verb == "goto-akr" and req.pose == "home" and req.object is None
+def test_goto_is_refused_with_the_reason():
+    with pytest.raises(SmmpError, match="the motion layer executes pick-akr and place-akr only"):
+        bind_action(("goto-akr", ("robot", "broom-rack", "home")), SCENE)
 
 
 @pytest.mark.parametrize("action, message", [
@@ -65,14 +63,11 @@ def test_a_plan_binds_step_by_step_and_names_the_failing_step():
 
 @pytest.mark.parametrize("name, obj", [("door_corridor", "door"), ("kitchen_drawer", "drawer")])
 def test_problem_folders_plan_and_bind_to_their_scene(name, obj):
-    problem_mod = pytest.importorskip("smmp.problem")
-    from smmp.binding import plan_problem
+    from smmp.planner import Planner
 
-    problem = problem_mod.load_problem(PROBLEMS / name)
-    assert problem.pddl is not None and problem.pddl.name == "problem.pddl"
-    result, requests = plan_problem(problem)
-    assert result.solved and result.valid
-    assert [str(r) for r in requests] == [f"pick-akr({obj}, handle)", f"place-akr({obj}, opened)"]
-    assert requests[0].grasp_spec is problem.scene.objects[obj].grasps["handle"]
-    assert requests[1].goal_spec is problem.scene.objects[obj].goals["opened"]
-    assert [r.short() for r in requests] == [("pick-akr", (obj, "handle")), ("place-akr", (obj, "opened"))]
+    planner = Planner(name)
+    assert planner.problem.pddl is not None and planner.problem.pddl.name == "problem.pddl"
+    task = planner.task_plan()
+    assert task.solved and task.record["source"] == "task_planner"
+    assert list(task.actions) == [Action("pick-akr", obj, "handle"), Action("place-akr", obj, "opened")]
+    assert task.actions[0].source[1][1] == obj  # the ground action it came from

@@ -21,11 +21,11 @@ def test_every_command_has_its_own_help(name):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (("plan", "problems/no_such_problem"), "no_such_problem"),
-    (("plan", "problems/door_corridor", "--method", "nope"), "--method: unknown method 'nope'"),
-    (("plan", "problems/door_corridor", "--start", "1,2"), "--start: expected X,Y,YAW"),
-    (("plan", "problems/door_corridor", "--stack", "tests/data/missing.toml"), "stack file not found"),
-    (("plan", "problems/door_corridor", "--time-budget", "-1"), "--time-budget: must be positive"),
+    (("plan", "no_such_problem"), "no_such_problem"),
+    (("plan", "door_corridor", "--method", "nope"), "--method: unknown method 'nope'"),
+    (("plan", "door_corridor", "--start", "1,2"), "--start: expected X,Y,YAW"),
+    (("plan", "door_corridor", "--stack", "tests/data/missing.toml"), "stack file not found"),
+    (("plan", "door_corridor", "--time-budget", "-1"), "--time-budget: must be positive"),
     (("compare", "--problems", "nowhere"), "--problems: no problem folder 'nowhere'"),
     (("compare", "--vary", "speed=fast"), "--vary 'speed=fast'"),
     (("compare", "--trials", "0"), "--trials: must be at least 1"),
@@ -41,6 +41,6 @@ def test_user_errors_are_one_line_with_status_2(argv, fragment):
 def test_bad_stack_file_names_file_and_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[motion_backend\n")
-    status, _, err = run_cli("plan", "problems/door_corridor", "--stack", str(bad))
+    status, _, err = run_cli("plan", "door_corridor", "--stack", str(bad))
     assert status == 2
     assert str(bad) in err and "invalid TOML" in err and err.count("\n") == 1

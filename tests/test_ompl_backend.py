@@ -8,18 +8,14 @@ import dataclasses
 import numpy as np
 import pytest
 
-from smmp.actions import PlanningSettings, apply_action, build_action_problem, parse_action
+from smmp import Failure, MotionQuery, Planner
 from smmp.ik import base_seeder, sample_goal_configurations, solve_ik
 from smmp.motion import JointGoal
-from smmp.problem import load_problem
 from smmp.registry import default_registry
 from smmp.stack import method_stack
 from smmp.validate import CHAIN_TOL, CHAIN_TOL_DENSE, dense_samples, validate
-from smmp.world import initial_world
 from smmp_ompl.backend import RRTConnectBackend, wrap_towards
 from smmp_ompl.manifold import chain_error
-
-from .conftest import ROOT
 
 BUDGET = 10.0  # s per solve: generous, these problems solve in well under a second
 
@@ -27,7 +23,7 @@ BUDGET = 10.0  # s per solve: generous, these problems solve in well under a sec
 def ik_goal(ap, seed=3):
     mp = ap.problem
     seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, (0.3, 1.0), ap.fixed,
-                         free_pose=lambda x, y, yaw: bool(mp.grid.is_free(np.array([[x, y]]))[0]))
+                         free_pose=lambda x, y, yaw: bool(mp.scene.grid.is_free(np.array([[x, y]]))[0]))
     goals, _ = sample_goal_configurations(mp.akr, mp.goal, seeder, np.random.default_rng(seed),
                                           max_solutions=1, max_tries=300, collision_margin=0.02)
     assert goals, "fixture needs an IK goal configuration"
@@ -48,15 +44,12 @@ def push_along(akr, q, joint, target, step=0.02, clearance=0.03):
 
 @pytest.fixture(scope="module")
 def door():
-    problem = load_problem(ROOT / "problems" / "door_corridor")
-    world = initial_world(problem, (3.2, -0.2, 0.0))
-    pick = build_action_problem(problem, world, parse_action(problem, "pick-akr", ("door", "handle")),
-                                PlanningSettings(time_budget=BUDGET), seed=11)
-    pick.problem.q_goal = ik_goal(pick)
-    world2 = apply_action(problem, world, pick, pick.problem.q_goal)
-    place = build_action_problem(problem, world2, parse_action(problem, "place-akr", ("door", "opened")),
-                                 PlanningSettings(time_budget=BUDGET), seed=12)
-    return problem, pick, place
+    planner = Planner("door_corridor")
+    world = planner.initial_world((3.2, -0.2, 0.0))
+    pick = planner.action_problem(0, world)
+    q_grasp = ik_goal(pick)
+    place = planner.action_problem(1, planner.world_after(pick, world, q_grasp))
+    return MotionQuery(q_grasp, BUDGET, 11), pick, place
 
 
 @pytest.fixture(scope="module")
@@ -66,13 +59,13 @@ def door_ajar(door):
     _, _, place = door
     mp = place.problem
     q_goal = push_along(mp.akr, mp.q_start, "hinge", 0.15)
-    return dataclasses.replace(mp, goal=JointGoal(("hinge",), (0.15,), 0.05), q_goal=q_goal)
+    return dataclasses.replace(mp, goal=JointGoal(("hinge",), (0.15,), 0.05)), MotionQuery(q_goal, BUDGET, 12)
 
 
 @pytest.fixture(scope="module")
 def pick_result(door):
-    _, pick, _ = door
-    return RRTConnectBackend().solve(pick.problem, None)
+    query, pick, _ = door
+    return RRTConnectBackend().solve(pick.problem, query, None)
 
 
 def test_rrtc_is_the_paper_smmp_rc_stack():
@@ -83,18 +76,18 @@ def test_rrtc_is_the_paper_smmp_rc_stack():
 
 
 def test_an_unconstrained_pick_solves_and_passes_the_validator(door, pick_result):
-    _, pick, _ = door
+    query, pick, _ = door
     mp = pick.problem
     assert pick_result.success, pick_result.reason
     W = pick_result.trajectory.waypoints
     assert len(W) >= 30
-    assert np.array_equal(W[0], mp.q_start) and np.allclose(W[-1], mp.q_goal)
+    assert np.array_equal(W[0], mp.q_start) and np.allclose(W[-1], query.q_goal)
     assert validate(mp, pick_result.trajectory).success
 
 
 def test_the_same_seed_gives_the_same_trajectory(door, pick_result):
-    _, pick, _ = door
-    again = RRTConnectBackend().solve(pick.problem, None)
+    query, pick, _ = door
+    again = RRTConnectBackend().solve(pick.problem, query, None)
     assert again.success
     assert np.array_equal(again.trajectory.waypoints, pick_result.trajectory.waypoints)
 
@@ -103,37 +96,38 @@ def test_the_same_seed_gives_the_same_trajectory(door, pick_result):
 # spread that makes a wall-clock-bounded unit test flaky on a loaded machine; it is measured
 # in docs/rrt-connect.md instead.
 def test_a_constrained_door_push_stays_on_the_chain_manifold(door_ajar):
-    result = RRTConnectBackend(constrained_space="atlas").solve(door_ajar, None)
+    problem, query = door_ajar
+    result = RRTConnectBackend(constrained_space="atlas").solve(problem, query, None)
     assert result.success, result.reason
-    akr = door_ajar.akr
+    akr = problem.akr
     W = result.trajectory.waypoints
     assert max(chain_error(akr, q) for q in W) <= CHAIN_TOL
     between = [chain_error(akr, q) for t, q in dense_samples(akr.compiled, W, 0.015) if not float(t).is_integer()]
     assert max(between) <= CHAIN_TOL_DENSE
-    assert validate(door_ajar, result.trajectory).success
+    assert validate(problem, result.trajectory).success
 
 
 def test_a_goal_inside_an_obstacle_fails_with_a_reason(door):
-    _, pick, _ = door
+    query, pick, _ = door
     mp = pick.problem
-    q_goal = mp.q_goal.copy()
+    q_goal = query.q_goal.copy()
     q_goal[mp.akr.base_dofs[:2]] = [5.0, 2.0]  # base centre inside the end wall
-    result = RRTConnectBackend().solve(dataclasses.replace(mp, q_goal=q_goal), None)
+    result = RRTConnectBackend().solve(mp, dataclasses.replace(query, q_goal=q_goal), None)
     assert not result.success and result.trajectory is None
-    assert "collision" in result.reason
+    assert result.failure is Failure.COLLISION and "collision" in result.reason
 
 
 def test_a_goal_walled_off_from_the_start_times_out_without_a_path(door):
     """Behind the closed door: collision-free, but no path leads there; RRT-Connect's
     approximate solution is not taken for one."""
-    _, pick, _ = door
+    query, pick, _ = door
     mp = pick.problem
     q_goal = mp.q_start.copy()
     q_goal[mp.akr.base_dofs[:2]] = [6.2, 2.0]
     assert not mp.akr.compiled.in_collision(q_goal, 0.05)
-    result = RRTConnectBackend().solve(dataclasses.replace(mp, q_goal=q_goal, time_budget=1.0), None)
+    result = RRTConnectBackend().solve(mp, MotionQuery(q_goal, 1.0, 11), None)
     assert not result.success and result.trajectory is None
-    assert result.reason.startswith("no solution within")
+    assert result.failure in (Failure.NO_PATH, Failure.TIMEOUT) and result.reason.startswith("no solution within")
     assert result.info["attempt1"]["status"] == "Approximate solution"
 
 

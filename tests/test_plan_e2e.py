@@ -22,7 +22,7 @@ def door_results(tmp_path_factory):
     out = tmp_path_factory.mktemp("plan")
     runs = []
     for name in ("a", "b"):
-        status, stdout, stderr = run_cli("plan", "problems/door_corridor", "--seed", "3", "--quiet",
+        status, stdout, stderr = run_cli("plan", "door_corridor", "--seed", "3", "--quiet",
                                          "--out", str(out / f"{name}.json"))
         runs.append((status, stdout, stderr, json.loads((out / f"{name}.json").read_text())))
     return runs
@@ -30,14 +30,15 @@ def door_results(tmp_path_factory):
 
 def test_plan_writes_the_documented_result_fields(door_results):
     status, stdout, _, result = door_results[0]
-    for key in ("problem", "method", "seed", "success", "failure_reason", "planning_time_s",
-                "base_effort_m", "arm_effort_rad", "steps"):
+    for key in ("version", "problem", "problem_path", "problem_hash", "method", "seed", "success", "failure",
+                "failure_kind", "failure_reason", "planning_time_s", "base_effort_m", "arm_effort_rad", "steps"):
         assert key in result
+    assert result["problem_hash"].startswith("sha256:") and result["problem_path"].endswith("door_corridor")
     assert result["problem"] == "door_corridor" and result["method"] == "akr" and result["seed"] == 3
     assert [s["action"] for s in result["steps"]][:1] == ["pick-akr(door, handle)"]
     assert result["task_plan"]["source"] == "task_planner"
     for step in result["steps"]:
-        assert {"action", "success", "timings", "trajectory"} <= set(step)
+        assert {"action", "verb", "object", "param", "success", "failure", "timings", "trajectory"} <= set(step)
         traj = step["trajectory"]
         assert traj is None or len(traj["joint_names"]) == len(traj["waypoints"][0])
     assert status == (0 if result["success"] else 1)
@@ -65,9 +66,51 @@ def test_compare_keeps_trials_on_disk_and_resumes(tmp_path):
     assert len((out / "trials.jsonl").read_text().splitlines()) == 1
 
 
-def test_failure_labels_name_the_action_and_the_kind_of_failure():
-    from smmp.benchmark import failure_kind
+def test_plan_show_and_compare_work_from_an_empty_folder(tmp_path):
+    """Problems are found by name and results replay from anywhere (the shipped problems
+    are installed with the package)."""
+    status, stdout, stderr = run_cli("plan", "door_corridor", "--quiet", "--out", "r.json", cwd=tmp_path)
+    assert status in (0, 1), stderr
+    assert "result written to r.json" in stdout
+    status, stdout, stderr = run_cli("show", "r.json", cwd=tmp_path)
+    assert status == 0, stderr
+    assert (tmp_path / "r.png").exists() and (tmp_path / "r.html").exists()
+    status, stdout, stderr = run_cli("compare", "--problems", "kitchen_drawer", "--methods", "akr", "--trials", "1",
+                                     cwd=tmp_path)
+    assert status == 0, stderr
+    assert (tmp_path / "results" / "compare" / "trials.jsonl").exists()
 
-    assert failure_kind("place-akr(door, opened): no solution within 29.0 s (OMPL: x)") == "place-akr: no solution within"
-    assert failure_kind("pick-akr(door, handle): collision: base_link vs wall at waypoint 3.20") == "pick-akr: collision"
-    assert failure_kind("problems/x/problem.pddl: task planning unsolvable: no plan") == "task planning"
+
+def test_plan_without_out_says_no_result_was_written(tmp_path):
+    status, stdout, _ = run_cli("plan", "stick_tool_1", "--quiet", "--time-budget", "0.01", cwd=tmp_path)
+    assert status == 1 and "no result file written" in stdout
+
+
+def test_show_refuses_a_result_whose_scene_changed(tmp_path):
+    import shutil
+
+    from smmp.locate import find_problem
+
+    folder = tmp_path / "door"
+    shutil.copytree(find_problem("door_corridor"), folder)
+    scene = folder / "scene.toml"
+    scene.write_text(scene.read_text().replace('name = "door_corridor"', 'name = "my_door"'))
+    status, _, stderr = run_cli("plan", str(folder), "--quiet", "--time-budget", "0.01", "--out", "r.json",
+                                cwd=tmp_path)
+    assert status == 1, stderr
+    scene.write_text(scene.read_text() + "\n# edited\n")
+    status, _, stderr = run_cli("show", "r.json", cwd=tmp_path)
+    assert status == 2 and "has changed since this result was planned" in stderr and "--problem" in stderr
+    shutil.rmtree(folder)
+    status, _, stderr = run_cli("show", "r.json", cwd=tmp_path)
+    assert status == 2 and "no longer exists" in stderr and "--problem" in stderr
+
+
+def test_the_summary_counts_failures_by_kind_never_by_text():
+    from smmp.benchmark import summarise
+
+    rows = [{"problem": "p", "method": "m", "success": False, "planning_time_s": 1.0, "base_effort_m": 0.0,
+             "arm_effort_rad": 0.0, "failure_kind": "place-akr: collision", "failure_reason": "anything at all"},
+            {"problem": "p", "method": "m", "success": False, "planning_time_s": 1.0, "base_effort_m": 0.0,
+             "arm_effort_rad": 0.0, "failure_kind": "place-akr: collision", "failure_reason": "other words"}]
+    assert summarise(rows)[0]["failures"] == "place-akr: collision x2"

@@ -17,12 +17,13 @@ from scipy.spatial.transform import Rotation
 from smmp.errors import SmmpError
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import inv
-from smmp.problem import Action, load_problem
+from smmp.locate import shipped_problems_dir
+from smmp.problem import load_problem
 
 from .collision_util import distance, world_geometries
 from .conftest import ROOT
 
-PROBLEMS = ROOT / "problems"
+PROBLEMS = shipped_problems_dir()
 
 
 @pytest.fixture(scope="module")

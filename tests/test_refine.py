@@ -7,12 +7,9 @@ from smmp.actions import PlanningSettings
 from smmp.goals import goal_reached
 from smmp.motion import Deadline
 from smmp.orchestrator import action_request
-from smmp.problem import load_problem
-from smmp.world import initial_world
+from smmp.planner import Planner
 from smmp_refine.nearest import NearestGoal
 from smmp_refine.window import WindowRefiner, downsample, travel
-
-from .conftest import ROOT
 
 
 def test_downsample_keeps_members_nearest_the_centroids():
@@ -36,13 +33,8 @@ def test_small_sets_are_kept_whole():
 
 @pytest.fixture(scope="module")
 def door_request():
-    problem = load_problem(ROOT / "problems" / "door_corridor")
-    from smmp.actions import parse_action
-
-    actions = [parse_action(problem, "pick-akr", ("door", "handle")),
-               parse_action(problem, "place-akr", ("door", "opened"))]
-    world = initial_world(problem, (-1.0, 0.0, 0.0))
-    return problem, actions, world
+    planner = Planner("door_corridor")
+    return planner.problem, planner.task_plan().actions, planner.initial_world((-1.0, 0.0, 0.0))
 
 
 
@@ -56,17 +48,17 @@ def make_request(door_request, seed=0):
 def test_refiners_return_a_valid_reachable_goal(door_request, refiner):
     ap, request = make_request(door_request)
     mp = ap.problem
-    goals = refiner.select_goals(request)
+    goals = refiner.select_goals(request).goals
     assert goals
     for q in goals:
         assert goal_reached(mp.akr, q, mp.goal)
         assert not mp.akr.compiled.in_collision(q, 0.02)
-        assert mp.grid.reachable(mp.q_start[:2], q[:2])
+        assert mp.scene.grid.reachable(mp.q_start[:2], q[:2])
 
 
 def test_look_ahead_builds_the_next_action_in_the_world_the_goal_leads_to(door_request):
     ap, request = make_request(door_request)
-    q = NearestGoal(4, 300, 0.02, 0.10).select_goals(request)[0]
+    q = NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals[0]
     nxt = request.next_request(q)
     assert nxt.problem.action == "place-akr(door, opened)"
     assert np.allclose(nxt.problem.q_start[:9], q)  # the place starts where the pick ended
@@ -76,8 +68,8 @@ def test_look_ahead_builds_the_next_action_in_the_world_the_goal_leads_to(door_r
 
 def test_window_refiner_is_deterministic_by_seed(door_request):
     ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
-    a = ref.select_goals(make_request(door_request, seed=5)[1])
-    b = ref.select_goals(make_request(door_request, seed=5)[1])
+    a = ref.select_goals(make_request(door_request, seed=5)[1]).goals
+    b = ref.select_goals(make_request(door_request, seed=5)[1]).goals
     assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
 
 
@@ -85,7 +77,7 @@ def test_nearest_ranks_goals_by_weighted_travel(door_request):
     from smmp.ik import weighted_distance
 
     _, request = make_request(door_request)
-    goals = NearestGoal(5, 300, 0.02, 0.0).select_goals(request)
+    goals = NearestGoal(5, 300, 0.02, 0.0).select_goals(request).goals
     costs = [weighted_distance(request.problem.q_start, q, request.weights) for q in goals]
     assert costs == sorted(costs)
 

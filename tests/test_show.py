@@ -4,11 +4,12 @@ import json
 
 import numpy as np
 
+from smmp.locate import find_problem
 from smmp.problem import load_problem
 from smmp.show import footprint, frames
 from smmp.kinematics.tree import Box
 
-from .conftest import ROOT, run_cli
+from .conftest import run_cli
 
 
 def test_footprint_of_a_turned_box_is_its_rotated_rectangle():
@@ -22,13 +23,14 @@ def test_footprint_of_a_turned_box_is_its_rotated_rectangle():
 
 def hand_made_result():
     """A two-waypoint 'plan' driving the base 1 m along x (no planner needed)."""
-    problem = load_problem(ROOT / "problems" / "door_corridor")
+    problem = load_problem(find_problem("door_corridor"))
     names = ["base_x", "base_y", "base_yaw", *problem.robot.arm_joints]
     home = [problem.robot.home[j] for j in problem.robot.arm_joints]
     wps = [[-2.0, 0.0, 0.0, *home], [-1.0, 0.0, 0.0, *home]]
     return problem, {"problem": "door_corridor", "method": "hand", "seed": 0, "start": [-2.0, 0.0, 0.0],
                      "success": False, "failure_reason": "x: test", "steps": [
-                         {"action": "pick-akr(door, handle)", "success": False,
+                         {"action": "pick-akr(door, handle)", "verb": "pick-akr", "object": "door",
+                          "param": "handle", "success": False,
                           "trajectory": {"joint_names": names, "waypoints": wps}}]}
 
 

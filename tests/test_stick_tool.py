@@ -7,12 +7,11 @@ reasons are in each folder's README.md.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from smmp.actions import PlanningSettings, apply_action, build_action_problem, parse_action
+from smmp import find_problem
+from smmp.actions import PlanningSettings, apply_action, build_action_problem
 from smmp.ik import base_seeder, sample_goal_configurations
 from smmp.kinematics.tree import Box
 from smmp.orchestrator import sample_start
@@ -20,30 +19,33 @@ from smmp.problem import load_problem
 from smmp.validate import colliding_pair
 from smmp.world import initial_world
 
-PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
 SCENES = ("stick_tool_1", "stick_tool_2", "stick_tool_3")
+
+
+def load(name):
+    return load_problem(find_problem(name))
 
 
 @pytest.fixture(scope="module", params=SCENES)
 def problem(request):
-    return load_problem(PROBLEMS / request.param)
+    return load(request.param)
 
 
-def _ik_goal(problem, world, spec, seed):
-    """A seeded, collision-free, grid-reachable IK goal of ``spec`` (as the orchestrator asks)."""
-    ap = build_action_problem(problem, world, spec, PlanningSettings(), seed=seed)
+def _ik_goal(problem, world, action, seed):
+    """A seeded, collision-free, grid-reachable IK goal of ``action`` (as the orchestrator asks)."""
+    ap = build_action_problem(problem, world, action, PlanningSettings())
     mp = ap.problem
     start_xy = mp.q_start[mp.akr.base_dofs[:2]]
     seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free)
     found, _ = sample_goal_configurations(
         mp.akr, mp.goal, seeder, np.random.default_rng(seed), max_solutions=1, max_tries=100,
-        collision_margin=0.02, accept=lambda q: mp.grid.reachable(start_xy, q[mp.akr.base_dofs[:2]]))
+        collision_margin=0.02, accept=lambda q: mp.scene.grid.reachable(start_xy, q[mp.akr.base_dofs[:2]]))
     return ap, (found[0] if found else None)
 
 
 def test_the_scene_is_a_stick_tool_task(problem):
     assert problem.robot.name == "mobile_ur5e"
-    assert [str(a) for a in problem.actions] == ["pick-akr stick handle", "place-akr stick at_target"]
+    assert [str(a) for a in problem.actions] == ["pick-akr(stick, handle)", "place-akr(stick, at_target)"]
     stick = problem.object("stick")
     assert (stick.kind, stick.root) == ("tool", "floating")
     assert {"handle", "tip"} <= set(stick.tree.links)
@@ -109,8 +111,7 @@ def test_both_actions_have_ik_goals(problem, seed):
     """Pick, then place with the stick attached (world advanced by a pick ending at its goal)."""
     start = sample_start(problem, np.random.default_rng(seed))
     world = initial_world(problem, start)
-    specs = [parse_action(problem, a.name, a.args) for a in problem.actions]
-    for i, spec in enumerate(specs):
+    for i, spec in enumerate(problem.actions):
         ap, q_goal = _ik_goal(problem, world, spec, seed * 10 + i)
         assert colliding_pair(ap.problem.akr.compiled, ap.problem.q_start) is None, f"{spec}: start in collision"
         assert q_goal is not None, f"{spec}: no IK goal from start {start}"
@@ -142,7 +143,7 @@ def _straight_legs(problem, seed):
     world = initial_world(problem, start)
     points = [np.asarray(start[:2])]
     for i, a in enumerate(problem.actions):
-        ap, q = _ik_goal(problem, world, parse_action(problem, a.name, a.args), seed * 10 + i)
+        ap, q = _ik_goal(problem, world, a, seed * 10 + i)
         points.append(q[ap.problem.akr.base_dofs[:2]])
         world = apply_action(problem, world, ap, q)
     return points
@@ -153,7 +154,7 @@ def test_obstacles_stand_between_start_stick_and_target(seed):
     """Scene 1: nothing in the way of the straight paths start -> stick -> target but the
     stick's own stand and the target's post (the base may pass close to it when it picks from the far side);
     scene 2: a small block on each of them; scene 3: the large block across the first one."""
-    p1, p2, p3 = (load_problem(PROBLEMS / name) for name in SCENES)
+    p1, p2, p3 = (load(name) for name in SCENES)
     s, pick, place = _straight_legs(p1, seed)
     # (the place goal may stand on the far side of the target's own post)
     assert _blocked_by(p1, s, pick) <= {"stick_stand"} and _blocked_by(p1, pick, place) <= {"stick_stand", "target_cube"}
@@ -164,12 +165,12 @@ def test_obstacles_stand_between_start_stick_and_target(seed):
 
 
 def test_the_large_block_hides_the_stick_from_the_whole_start_region():
-    p3 = load_problem(PROBLEMS / "stick_tool_3")
+    p3 = load("stick_tool_3")
     big = p3.scene.obstacles["big_block"]
     grip = p3.object("stick").link_poses()["handle"][:2, 3]
     for x in p3.start.x:
         for y in p3.start.y:
             assert "big_block" in _blocked_by(p3, (x, y), grip)
     assert big.shape.size[0] * big.shape.size[1] > 10 * max(  # "much larger" than scene 2's blocks
-        o.shape.size[0] * o.shape.size[1] for n, o in load_problem(PROBLEMS / "stick_tool_2").scene.obstacles.items()
+        o.shape.size[0] * o.shape.size[1] for n, o in load("stick_tool_2").scene.obstacles.items()
         if n.startswith("block"))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -14,7 +15,9 @@ from smmp.cli import main
 from smmp.taskplan import domain_path
 
 DATA = Path(__file__).parent / "data" / "pddl"
-REFERENCE = Path("/work/shared/reference/akr-pddl")
+# The authors' PDDL files (GitHub zyjiao4728/AKR-PDDL, MIT) are test inputs we do not ship:
+# point SMMP_AUTHORS_PDDL at a checkout of them to run these tests (docs/task-planning.md).
+AUTHORS_PDDL = Path(os.environ.get("SMMP_AUTHORS_PDDL", "/nonexistent"))
 
 
 def _smmp() -> list[str]:
@@ -23,10 +26,10 @@ def _smmp() -> list[str]:
 
 
 def test_the_installed_command_solves_the_authors_realworld_problem(tmp_path):
-    if not REFERENCE.is_dir():
+    if not AUTHORS_PDDL.is_dir():
         pytest.skip("authors' PDDL files not available")
-    proc = subprocess.run(_smmp() + ["task", str(REFERENCE / "smmp-realworld/domain.pddl"),
-                                     str(REFERENCE / "smmp-realworld/problem.pddl"), "--json"],
+    proc = subprocess.run(_smmp() + ["task", str(AUTHORS_PDDL / "smmp-realworld/domain.pddl"),
+                                     str(AUTHORS_PDDL / "smmp-realworld/problem.pddl"), "--json"],
                           capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)

@@ -13,8 +13,10 @@ from smmp.rearrangement import domain_file, generate, problem_pddl
 from smmp.taskplan import SOLVED, TIMEOUT, UNSOLVABLE, TaskPlanResult, create_task_planner, domain_path
 
 DATA = Path(__file__).parent / "data" / "pddl"
-REFERENCE = Path("/work/shared/reference/akr-pddl")
-needs_reference = pytest.mark.skipif(not REFERENCE.is_dir(), reason="authors' PDDL files not available")
+# The authors' PDDL files (GitHub zyjiao4728/AKR-PDDL, MIT) are test inputs we do not ship:
+# point SMMP_AUTHORS_PDDL at a checkout of them to run these tests (docs/task-planning.md).
+AUTHORS_PDDL = Path(os.environ.get("SMMP_AUTHORS_PDDL", "/nonexistent"))
+needs_reference = pytest.mark.skipif(not AUTHORS_PDDL.is_dir(), reason="authors' PDDL files not available")
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +102,7 @@ def test_a_time_limit_is_reported_as_a_timeout(tmp_path):
 @needs_reference
 @pytest.mark.parametrize("name", ["smmp-simulation", "smmp-realworld"])
 def test_the_authors_household_problems_solve_with_valid_plans(fd, name):
-    res = fd.solve(REFERENCE / name / "domain.pddl", REFERENCE / name / "problem.pddl", timeout=120)
+    res = fd.solve(AUTHORS_PDDL / name / "domain.pddl", AUTHORS_PDDL / name / "problem.pddl", timeout=120)
     assert res.status == SOLVED and res.valid is True and res.plan_length > 0
     assert any(":derived-predicates" in n for n in res.notes)
     assert any("UP grounder" in n for n in res.notes)  # disjunctions + equalities: grounded in UP first

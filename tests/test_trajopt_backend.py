@@ -4,6 +4,8 @@ Small AKRs built in code: a round base-only robot among walls with a doorway, an
 synthetic arm holding a door (chain constraint) from ``test_akr``.
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -11,7 +13,7 @@ from smmp.basegrid import Box2D, OccupancyGrid, blocked_predicate
 from smmp.kinematics.akr import build_akr
 from smmp.kinematics.fk import transform
 from smmp.kinematics.tree import Box, Geometry, KinematicTree, Link, Sphere
-from smmp.motion import JointGoal, MotionProblem, PoseGoal, Trajectory
+from smmp.motion import Failure, InitialGuess, JointGoal, MotionProblem, MotionQuery, PoseGoal, SceneContext, Trajectory
 from smmp.validate import validate
 from smmp_initialisers.astar import AStarInitialiser
 from smmp_trajopt.backend import TrajOptBackend, TrajOptProblem, TrajOptSettings
@@ -31,14 +33,17 @@ def round_robot() -> KinematicTree:
     return t
 
 
-def doorway_problem(goal_xy=(2.0, 1.5), seed=0, budget=30.0, static=WALLS) -> MotionProblem:
+def doorway_problem(goal_xy=(2.0, 1.5), static=WALLS) -> MotionProblem:
     akr = build_akr(round_robot(), "base_link", static=static)
     q0 = np.array([-2.0, 1.5, 0.0])
     goal = JointGoal(("base_x", "base_y"), tuple(goal_xy), 0.02)
     boxes = [Box2D((float(T[0, 3]), float(T[1, 3])), (s.size[0] / 2, s.size[1] / 2)) for _, s, T in static]
     grid = OccupancyGrid.from_predicate((-4, -4), (4, 4), blocked_predicate(boxes, footprint=RADIUS + 0.05), 0.1)
-    return MotionProblem("go", akr, q0, goal, q_goal=np.array([*goal_xy, 0.0]), safety_distance=0.03,
-                         time_budget=budget, grid=grid, seed=seed)
+    return MotionProblem("go", akr, q0, goal, safety_distance=0.03, scene=SceneContext(grid=grid))
+
+
+def doorway_query(goal_xy=(2.0, 1.5), seed=0, budget=30.0) -> MotionQuery:
+    return MotionQuery(np.array([*goal_xy, 0.0]), budget, seed)
 
 
 def door_problem() -> MotionProblem:
@@ -116,7 +121,7 @@ def test_start_is_pinned_and_a_joint_goal_bounds_the_last_waypoint_inside_its_to
 
 def test_a_trajectory_through_a_doorway_validates():
     problem = doorway_problem()
-    result = TrajOptBackend().solve(problem, AStarInitialiser())
+    result = TrajOptBackend().solve(problem, doorway_query(), AStarInitialiser())
     assert result.success, result.reason
     check = validate(problem, result.trajectory)
     assert check.success, check.reason
@@ -126,37 +131,47 @@ def test_a_trajectory_through_a_doorway_validates():
 
 
 def test_same_seed_gives_identical_waypoints():
-    a = TrajOptBackend().solve(doorway_problem(seed=5), AStarInitialiser())
-    b = TrajOptBackend().solve(doorway_problem(seed=5), AStarInitialiser())
+    a = TrajOptBackend().solve(doorway_problem(), doorway_query(seed=5), AStarInitialiser())
+    b = TrajOptBackend().solve(doorway_problem(), doorway_query(seed=5), AStarInitialiser())
     assert np.array_equal(a.trajectory.waypoints, b.trajectory.waypoints)
 
 
 def test_an_unreachable_goal_is_a_failure_with_a_reason_not_an_exception():
     closed = [*WALLS, ("plug", Box((0.2, 0.8, 1.0)), transform([0.0, 0.0, 0.5]))]  # no doorway
     problem = doorway_problem(static=closed)
-    result = TrajOptBackend(retries=2, max_iterations=40).solve(problem, AStarInitialiser())
-    assert not result.success
+    result = TrajOptBackend(retries=2, max_iterations=40).solve(problem, doorway_query(), AStarInitialiser())
+    assert not result.success and result.failure is not None
     assert result.reason
     assert result.trajectory is not None and not validate(problem, result.trajectory).success
 
 
 def test_the_time_budget_ends_planning_with_a_timeout():
-    problem = doorway_problem(budget=0.01)
-    result = TrajOptBackend().solve(problem, None)  # a straight line through the wall needs work
+    problem = doorway_problem()
+    result = TrajOptBackend().solve(problem, doorway_query(budget=0.01), None)  # a line through the wall needs work
     assert not result.success
-    assert "timeout" in result.reason
+    assert result.failure is Failure.TIMEOUT and "timeout" in result.reason
 
 
 def test_astar_initialiser_follows_the_grid_and_notes_a_fallback():
-    problem = doorway_problem()
+    problem, query = doorway_problem(), doorway_query()
     ini = AStarInitialiser()
-    W = ini.initial_trajectory(problem, 20)
-    assert W.shape == (20, 3) and np.allclose(W[0], problem.q_start) and np.allclose(W[-1], problem.q_goal)
-    assert problem.grid.is_free(W[:, :2]).all() and ini.last_note == ""
-    problem.grid = None
-    W = ini.initial_trajectory(problem, 20)
-    assert "interpolated" in ini.last_note
-    assert np.allclose(W[10], problem.q_start + (problem.q_goal - problem.q_start) * 10 / 19)
+    guess = ini.initial_trajectory(problem, query, 20)
+    W = guess.waypoints
+    assert W.shape == (20, 3) and np.allclose(W[0], problem.q_start) and np.allclose(W[-1], query.q_goal)
+    assert problem.scene.grid.is_free(W[:, :2]).all() and guess.fallback == ""
+    no_grid = dataclasses.replace(problem, scene=SceneContext())
+    guess = ini.initial_trajectory(no_grid, query, 20)
+    assert "interpolated" in guess.fallback
+    assert np.allclose(guess.waypoints[10], problem.q_start + (query.q_goal - problem.q_start) * 10 / 19)
+
+
+def test_an_initialiser_of_the_wrong_shape_is_an_error_not_a_silent_fallback():
+    class Broken:
+        def initial_trajectory(self, problem, query, waypoints):
+            return InitialGuess(np.zeros((waypoints - 1, 3)))
+
+    with pytest.raises(ValueError, match="shape"):
+        TrajOptBackend().solve(doorway_problem(), doorway_query(), Broken())
 
 
 def test_trajopt_and_akr_are_registered():

@@ -4,33 +4,26 @@ limit violations and missed goals, and accepts a clean one."""
 import numpy as np
 import pytest
 
-from smmp.actions import PlanningSettings, apply_action, build_action_problem, parse_action
+from smmp import Failure, Planner
 from smmp.ik import base_seeder, sample_goal_configurations
 from smmp.motion import Trajectory
-from smmp.problem import load_problem
 from smmp.validate import validate
-from smmp.world import initial_world
-
-from .conftest import ROOT
 
 
 @pytest.fixture(scope="module")
 def door():
-    problem = load_problem(ROOT / "problems" / "door_corridor")
-    world = initial_world(problem, (3.2, -0.2, 0.0))
-    pick = build_action_problem(problem, world, parse_action(problem, "pick-akr", ("door", "handle")),
-                                PlanningSettings())
+    planner = Planner("door_corridor")
+    world = planner.initial_world((3.2, -0.2, 0.0))
+    pick = planner.action_problem(0, world)
     mp = pick.problem
     seeder = base_seeder(mp.akr, mp.q_start, pick.target_xy, (0.3, 1.0), pick.fixed,
-                         free_pose=lambda x, y, yaw: bool(mp.grid.is_free(np.array([[x, y]]))[0]))
+                         free_pose=lambda x, y, yaw: bool(mp.scene.grid.is_free(np.array([[x, y]]))[0]))
     goals, _ = sample_goal_configurations(mp.akr, mp.goal, seeder, np.random.default_rng(3),
                                           max_solutions=1, max_tries=300, collision_margin=0.02)
     assert goals, "fixture needs a grasp configuration"
     q_grasp = goals[0]
-    world2 = apply_action(problem, world, pick, q_grasp)
-    place = build_action_problem(problem, world2, parse_action(problem, "place-akr", ("door", "opened")),
-                                 PlanningSettings())
-    return problem, pick, q_grasp, place
+    place = planner.action_problem(1, planner.world_after(pick, world, q_grasp))
+    return planner.problem, pick, q_grasp, place
 
 
 def traj(mp, waypoints):
@@ -41,7 +34,7 @@ def test_a_stationary_pick_misses_the_goal(door):
     _, pick, _, _ = door
     mp = pick.problem
     res = validate(mp, traj(mp, [mp.q_start] * 5))
-    assert not res.success and res.reason.startswith("goal:")
+    assert not res.success and res.failure is Failure.GOAL and res.reason.startswith("goal:")
 
 
 def test_a_straight_line_through_the_wall_is_a_collision(door):
@@ -50,7 +43,7 @@ def test_a_straight_line_through_the_wall_is_a_collision(door):
     q_end = mp.q_start.copy()
     q_end[mp.akr.base_dofs[0]] = 6.0  # drive through the end wall
     res = validate(mp, traj(mp, np.linspace(mp.q_start, q_end, 10)))
-    assert not res.success and res.reason.startswith("collision:")
+    assert not res.success and res.failure is Failure.COLLISION and res.reason.startswith("collision:")
 
 
 def test_dense_checking_finds_a_collision_between_collision_free_waypoints(door):
@@ -62,7 +55,7 @@ def test_dense_checking_finds_a_collision_between_collision_free_waypoints(door)
     b[mp.akr.base_dofs[1]] = 1.8
     assert not mp.akr.compiled.in_collision(a) and not mp.akr.compiled.in_collision(b)
     res = validate(mp, traj(mp, [a, b]))
-    assert not res.success and res.reason.startswith("collision:")
+    assert not res.success and res.failure is Failure.COLLISION and res.reason.startswith("collision:")
 
 
 def test_moving_the_base_away_while_holding_the_handle_breaks_the_chain(door):
@@ -71,7 +64,7 @@ def test_moving_the_base_away_while_holding_the_handle_breaks_the_chain(door):
     q_end = mp.q_start.copy()
     q_end[mp.akr.base_dofs[0]] -= 0.3  # the gripper leaves the handle; the door does not follow
     res = validate(mp, traj(mp, np.linspace(mp.q_start, q_end, 10)))
-    assert not res.success and res.reason.startswith("chain constraint:")
+    assert not res.success and res.failure is Failure.CHAIN and res.reason.startswith("chain constraint:")
 
 
 def test_joint_limits_are_checked(door):
@@ -80,14 +73,14 @@ def test_joint_limits_are_checked(door):
     q = mp.q_start.copy()
     q[mp.akr.arm_dofs[0]] = 3.5  # beyond pi
     res = validate(mp, traj(mp, [mp.q_start, q]))
-    assert not res.success and res.reason.startswith("joint limit: shoulder_pan_joint")
+    assert not res.success and res.failure is Failure.LIMITS and res.reason.startswith("joint limit: shoulder_pan_joint")
 
 
 def test_a_trajectory_must_start_at_the_start(door):
     _, pick, q_grasp, _ = door
     mp = pick.problem
     res = validate(mp, traj(mp, [q_grasp, q_grasp]))
-    assert not res.success and "start" in res.reason
+    assert not res.success and res.failure is Failure.START and "start" in res.reason
 
 
 def test_holding_still_at_the_grasp_is_valid_and_reaches_the_grasp_goal(door):
@@ -99,7 +92,7 @@ def test_holding_still_at_the_grasp_is_valid_and_reaches_the_grasp_goal(door):
     # and in the place AKR, holding still keeps the chain but misses the opened goal
     pp = place.problem
     res2 = validate(pp, traj(pp, [pp.q_start, pp.q_start]))
-    assert not res2.success and res2.reason.startswith("goal:")
+    assert not res2.success and res2.failure is Failure.GOAL and res2.reason.startswith("goal:")
     assert res2.checks["chain_error"] < 1e-3
 
 

@@ -1,5 +1,5 @@
 """The ``bl1`` and ``bl2`` motion backends: base first, then the arm (paper, "Comparisons
-with Baselines"; REFERENCE.md, "Baselines as they implemented them").
+with Baselines"; docs/reference-setup.md, "Baselines").
 
 Both plan the mobile base and the manipulator separately, never in the joint A-Space:
 
@@ -45,7 +45,7 @@ import numpy as np
 from smmp.basegrid import astar, resample_path
 from smmp.goals import joint_indices
 from smmp.ik import IKSettings, solve_ik
-from smmp.motion import Deadline, JointGoal, MotionProblem, MotionResult, Trajectory
+from smmp.motion import Deadline, Failure, JointGoal, MotionProblem, MotionQuery, MotionResult, Trajectory, failed
 
 from smmp_baselines.smoothing import smooth_dofs
 from smmp_baselines.steps import walk
@@ -58,9 +58,9 @@ class BaselineSettings:
     variant: str = "bl1"
     waypoints: int = 30  # base waypoints: the reach path and the opening walk (n steps = waypoints - 1)
     arm_waypoints: int = 15  # the arm's reach to the handle
-    ik_attempts: int = 200  # per opening step (REFERENCE: 200)
+    ik_attempts: int = 200  # per opening step (authors: 200)
     accept_within: float = 0.25  # rad: an IK solution this close to the previous arm pose ends the attempts
-    nudges: int = 100  # BL2: object-joint nudges per step (REFERENCE: up to 100)
+    nudges: int = 100  # BL2: object-joint nudges per step (authors: up to 100)
     nudge_attempts: int = 20  # BL2: IK attempts per nudge
     clearance: float = 0.0  # m: an arm pose must keep this distance from what it checks against (the validator: 0)
     stop_fraction: float = 0.5  # stop the walk once the object joint is within this fraction of the goal tolerance
@@ -77,8 +77,9 @@ class BaselineSettings:
 
 
 class _Failure(Exception):
-    def __init__(self, reason: str, W: np.ndarray | None = None):
+    def __init__(self, failure: Failure, reason: str, W: np.ndarray | None = None):
         super().__init__(reason)
+        self.failure = failure
         self.reason = reason
         self.W = W
 
@@ -120,10 +121,10 @@ class BaselineBackend:
         T = s.waypoints
         W = np.repeat(np.asarray(q_from, float)[None], T, axis=0)
         a, b = q_from[bd[:2]], np.asarray(base_goal, float)[:2]
-        if problem.grid is not None:
-            path = astar(problem.grid, a, b, snap_radius=s.snap_radius, shortcut=True)
+        if problem.scene.grid is not None:
+            path = astar(problem.scene.grid, a, b, snap_radius=s.snap_radius, shortcut=True)
             if path is None:
-                raise _Failure(f"no-base-path: A* found no base path for the {what} "
+                raise _Failure(Failure.NO_PATH, f"no-base-path: A* found no base path for the {what} "
                                f"({a[0]:.2f}, {a[1]:.2f}) -> ({b[0]:.2f}, {b[1]:.2f})", W[:1])
             W[:, bd[:2]] = resample_path(path.points, T)
             info[f"{what}_astar_length_m"] = round(float(path.length), 4)
@@ -143,27 +144,26 @@ class BaselineBackend:
         return W
 
     # -- the backend -------------------------------------------------------------------
-    def solve(self, problem: MotionProblem, initialiser=None) -> MotionResult:
+    def solve(self, problem: MotionProblem, query: MotionQuery, initialiser=None) -> MotionResult:
         t0 = time.perf_counter()
-        deadline = Deadline(problem.time_budget)
+        deadline = Deadline(query.time_budget)
         info: dict = {"baseline": self.settings.variant}
-        if problem.q_goal is None:
-            return MotionResult(None, False, "no goal configuration (the region refiner found none)", 0, 0.0, info)
         try:
             if problem.akr.obj is None:
-                W = self._reach(problem, deadline, info)
+                W = self._reach(problem, query, deadline, info)
             else:
-                W = self._open(problem, deadline, info)
+                W = self._open(problem, query, deadline, info)
         except _Failure as f:
             traj = None if f.W is None else Trajectory(problem.joint_names, f.W)
-            return MotionResult(traj, False, f.reason, 0, time.perf_counter() - t0, info)
-        return MotionResult(Trajectory(problem.joint_names, W), True, "", 0, time.perf_counter() - t0, info)
+            return failed(f.failure, f.reason, traj, planning_time_s=time.perf_counter() - t0, info=info)
+        return MotionResult(Trajectory(problem.joint_names, W), True, planning_time_s=time.perf_counter() - t0,
+                            info=info)
 
-    def _reach(self, problem: MotionProblem, deadline: Deadline, info: dict) -> np.ndarray:
+    def _reach(self, problem: MotionProblem, query: MotionQuery, deadline: Deadline, info: dict) -> np.ndarray:
         akr = problem.akr
         s = self.settings
         bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
-        q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
+        q0, qg = np.asarray(problem.q_start, float), np.asarray(query.q_goal, float)
         pairs = akr.compiled.static_pair_mask(self._robot_links(akr))
         W1 = self._base_path(problem, q0, qg[bd], pairs, deadline, info, "base")
         # then the arm, base fixed at the reach pose
@@ -173,7 +173,7 @@ class BaselineBackend:
         sl = np.linspace(0.0, 1.0, s.arm_waypoints)[:, None]
         W2 = (1 - sl) * q_mid[None] + sl * q_end[None]
         if deadline.expired():
-            raise _Failure("timeout: after the base path, before the arm", W1)
+            raise _Failure(Failure.TIMEOUT, "timeout: after the base path, before the arm", W1)
         r = smooth_dofs(akr, W2, ad, np.ones(len(akr.compiled.pair_names), bool), d_safe=self._d_safe(problem),
                         max_iterations=s.smooth_iterations, time_limit=min(10.0, max(0.1, deadline.remaining())))
         info["arm_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
@@ -205,22 +205,22 @@ class BaselineBackend:
                 break
         return best
 
-    def _open(self, problem: MotionProblem, deadline: Deadline, info: dict) -> np.ndarray:
+    def _open(self, problem: MotionProblem, query: MotionQuery, deadline: Deadline, info: dict) -> np.ndarray:
         akr = problem.akr
         s = self.settings
         goal = problem.goal
         if not isinstance(goal, JointGoal):
-            raise _Failure("unsupported: the baselines open articulated objects (joint goals) only")
+            raise _Failure(Failure.ERROR, "unsupported: the baselines open articulated objects (joint goals) only")
         c = akr.compiled
         bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
         gi = joint_indices(akr, goal.joints)
         target = np.asarray(goal.values, float)
-        q0, qg = np.asarray(problem.q_start, float), np.asarray(problem.q_goal, float)
+        q0, qg = np.asarray(problem.q_start, float), np.asarray(query.q_goal, float)
         W = self._base_path(problem, q0, qg[bd], akr.compiled.static_pair_mask(self._base_links(akr)),
                             deadline, info, "base")
         T = len(W)
         steps = T - 1
-        rng = np.random.default_rng([int(problem.seed), 11])
+        rng = np.random.default_rng([int(query.seed), 11])
         obj_links = set(akr.obj.tree.links)
         clearance = s.clearance
 
@@ -257,11 +257,11 @@ class BaselineBackend:
         if res.failed_at is not None:
             k = res.failed_at
             if res.timed_out:
-                raise _Failure(f"timeout: opening walk at waypoint {k}/{steps} after {problem.time_budget:g} s "
+                raise _Failure(Failure.TIMEOUT, f"timeout: opening walk at waypoint {k}/{steps} after {query.time_budget:g} s "
                                f"({res.nudges} nudges)", out)
             value = res.values[-1] if res.values else q0[gi]
             names = ", ".join(f"{c.joint_names[i]}={v:.3f}" for i, v in zip(gi, value))
             what = "clear of the environment" if s.variant == "bl1" else "collision-free"
-            raise _Failure(f"no-ik: no {what} arm pose holds the handle at waypoint {k}/{steps} "
+            raise _Failure(Failure.NO_IK, f"no-ik: no {what} arm pose holds the handle at waypoint {k}/{steps} "
                            f"(from {names})", out)
         return out

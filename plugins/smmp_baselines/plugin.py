@@ -29,7 +29,7 @@ def backend_params(variant: str) -> tuple[Param, ...]:
     common = (
         Param("waypoints", "int", d.waypoints, "base waypoints of the reach path and of the opening walk (steps = waypoints - 1)"),
         Param("arm_waypoints", "int", d.arm_waypoints, "waypoints of the arm's reach to the handle (base fixed)"),
-        Param("ik_attempts", "int", d.ik_attempts, "arm IK attempts per opening step (REFERENCE: 200)"),
+        Param("ik_attempts", "int", d.ik_attempts, "arm IK attempts per opening step (authors: 200)"),
         Param("accept_within", "float", d.accept_within, "an IK solution moving no arm joint more than this (rad) from the previous pose ends the attempts"),
         Param("clearance", "float", d.clearance, "distance (m) an accepted arm pose keeps from what the baseline checks against"),
         Param("stop_fraction", "float", d.stop_fraction, "stop the walk once the object joint is within this fraction of the goal tolerance"),
@@ -41,7 +41,7 @@ def backend_params(variant: str) -> tuple[Param, ...]:
     if variant == "bl1":
         return common
     return common + (
-        Param("nudges", "int", d.nudges, "object-joint nudges (tenths of the step) per colliding step (REFERENCE: 100)"),
+        Param("nudges", "int", d.nudges, "object-joint nudges (tenths of the step) per colliding step (authors: 100)"),
         Param("nudge_attempts", "int", d.nudge_attempts, "arm IK attempts per nudge"),
     )
 
@@ -49,8 +49,8 @@ def backend_params(variant: str) -> tuple[Param, ...]:
 @hookimpl
 def smmp_refiners():
     return [Component("refiner", "region", _region, (
-        Param("max_solutions", "int", 50, "collision-free IK solutions to collect (REFERENCE: 50)"),
-        Param("max_tries", "int", 20000, "IK tries at most (REFERENCE: 20 000)"),
+        Param("max_solutions", "int", 50, "collision-free IK solutions to collect (authors: 50)"),
+        Param("max_tries", "int", 20000, "IK tries at most (authors: 20 000)"),
         Param("collision_margin", "float", 0.02, "goals keep this clearance (m)"),
         Param("arm_spread", "float", 0.5, "std. dev. (rad) of the arm seeds around the current arm pose"),
         Param("inside_region", "bool", True, "discard solutions whose base left the region"),

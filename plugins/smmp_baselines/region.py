@@ -3,7 +3,7 @@
 Non-SMMP baselines need the base pose for reaching the handle and the base pose after
 opening (paper, "Comparisons with Baselines"); they are sampled from the regions of the
 problem folder (``objects.<name>.regions.reach`` / ``.final``, handed over as
-``MotionProblem.base_region``). As the authors did (REFERENCE.md): whole-body IK from
+``MotionProblem.base_region``). As the authors did (docs/reference-setup.md): whole-body IK from
 random seeds whose base is uniform in the region (arm near its current configuration,
 object joints at their goal values), up to ``max_tries`` tries or ``max_solutions``
 collision-free solutions, ranked by how far the base moved from its seed, ties (and the
@@ -25,7 +25,7 @@ import numpy as np
 from smmp.errors import SmmpError
 from smmp.ik import IKSettings, solve_ik, weighted_distance
 from smmp.motion import JointGoal
-from smmp.refine import GoalRequest
+from smmp.refine import GoalRequest, GoalSelection
 
 TIE_WEIGHT = 1e-3  # weighted travel breaks ties of base displacement (m)
 
@@ -39,13 +39,12 @@ class RegionGoal:
         self.arm_spread = arm_spread
         self.inside_region = inside_region
         self.move_base = move_base
-        self.last_info: dict = {}
 
     def seed(self, request: GoalRequest, rng: np.random.Generator) -> np.ndarray:
         """A base pose uniform in the region, the arm near its current values, the object at its goal."""
         problem = request.problem
         akr = problem.akr
-        region = problem.base_region
+        region = problem.scene.base_region
         lo, hi = akr.compiled.lower, akr.compiled.upper
         q = np.array(problem.q_start, dtype=float)
         base = region.sample(rng)
@@ -59,10 +58,10 @@ class RegionGoal:
                 q[names.index(j)] = v
         return q
 
-    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
+    def select_goals(self, request: GoalRequest) -> GoalSelection:
         problem = request.problem
         akr = problem.akr
-        region = problem.base_region
+        region = problem.scene.base_region
         if region is None:
             raise SmmpError(f"{problem.action}: the region refiner needs a base-pose region of the object "
                             "(scene.toml: objects.<name>.regions.reach for pick-akr, .final for place-akr)")
@@ -72,7 +71,7 @@ class RegionGoal:
             active[akr.base_dofs] = True
         if not isinstance(problem.goal, JointGoal):
             active[akr.object_dofs] = True  # a pose goal for a held object: its joints are free
-        grid = problem.grid
+        grid = problem.scene.grid
         start_xy = problem.q_start[akr.base_dofs[:2]]
         rng = request.rng
         ranked, found, tries = [], 0, 0
@@ -93,5 +92,5 @@ class RegionGoal:
             cost = float(np.linalg.norm(q[akr.base_dofs] - q0[akr.base_dofs])) + \
                 TIE_WEIGHT * weighted_distance(problem.q_start, q, request.weights)
             ranked.append((cost, tries, q))
-        self.last_info = {"solutions": found, "tries": tries}
-        return [q for _, _, q in sorted(ranked, key=lambda t: t[:2])]
+        return GoalSelection(tuple(q for _, _, q in sorted(ranked, key=lambda t: t[:2])),
+                             {"solutions": found, "tries": tries})

@@ -1,4 +1,4 @@
-"""How the baselines advance the object joint along the base waypoints (REFERENCE.md).
+"""How the baselines advance the object joint along the base waypoints (docs/reference-setup.md).
 
 BL1 opens the object by a fixed increment per step, ``(target - start) / steps`` (the
 reference's ``target / n`` with the object starting at 0). BL2 re-plans the increment at

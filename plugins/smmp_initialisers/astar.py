@@ -3,7 +3,7 @@
 grid of the inflated base footprint (shortcut, resampled by arc length to the waypoint
 count); the base yaw, the arm and the object joints are interpolated linearly from the
 start to the goal configuration. Without a grid, or when A* finds no path, it falls back
-to the straight line (``Interpolated``) and records why in ``last_note``.
+to the straight line (``Interpolated``) and says so in the guess's ``fallback``.
 """
 
 from __future__ import annotations
@@ -11,34 +11,26 @@ from __future__ import annotations
 import numpy as np
 
 from smmp.basegrid import astar, resample_path
-from smmp.motion import MotionProblem
+from smmp.motion import InitialGuess, MotionProblem, MotionQuery
 
-from smmp_initialisers.initialisers import Interpolated, linear
+from smmp_initialisers.initialisers import linear
 
 
 class AStarInitialiser:
     def __init__(self, snap_radius: float = 0.45, shortcut: bool = True):
         self.snap_radius = snap_radius
         self.shortcut = shortcut
-        self.last_note = ""
 
-    def initial_trajectory(self, problem: MotionProblem, waypoints: int) -> np.ndarray:
-        self.last_note = ""
-        line = Interpolated().initial_trajectory(problem, waypoints)
-        akr = problem.akr
-        if problem.q_goal is None:
-            self.last_note = "astar: no goal configuration; interpolated"
-            return line
-        if problem.grid is None or len(akr.base_dofs) < 2:
-            self.last_note = "astar: no occupancy grid; interpolated"
-            return line
+    def initial_trajectory(self, problem: MotionProblem, query: MotionQuery, waypoints: int) -> InitialGuess:
+        W = linear(problem.q_start, query.q_goal, waypoints)
+        akr, grid = problem.akr, problem.scene.grid
+        if grid is None or len(akr.base_dofs) < 2:
+            return InitialGuess(W, "astar: no occupancy grid; interpolated")
         bx, by = int(akr.base_dofs[0]), int(akr.base_dofs[1])
         start = np.array([problem.q_start[bx], problem.q_start[by]])
-        goal = np.array([problem.q_goal[bx], problem.q_goal[by]])
-        path = astar(problem.grid, start, goal, snap_radius=self.snap_radius, shortcut=self.shortcut)
+        goal = np.array([query.q_goal[bx], query.q_goal[by]])
+        path = astar(grid, start, goal, snap_radius=self.snap_radius, shortcut=self.shortcut)
         if path is None:
-            self.last_note = "astar: no base path on the grid; interpolated"
-            return line
-        W = linear(problem.q_start, problem.q_goal, waypoints)
+            return InitialGuess(W, "astar: no base path on the grid; interpolated")
         W[:, [bx, by]] = resample_path(path.points, waypoints)
-        return W
+        return InitialGuess(W)

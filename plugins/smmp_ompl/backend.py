@@ -20,7 +20,7 @@ RRT-Connect; this backend does that on the AKR joint space:
   constrained motions every ``delta`` along the manifold). If the start or goal is closer
   than ``clearance`` to something (a gripper at a handle is), the margin drops to 90 % of
   their clearance.
-* **budget**: ``min(problem.time_budget, time_limit)`` (``time_limit <= 0``: the problem's)
+* **budget**: ``min(query.time_budget, time_limit)`` (``time_limit <= 0``: the query's)
   covers planning, simplification and post-processing; the planner gets what is left after
   reserving the simplification time. ``APPROXIMATE_SOLUTION`` (what RRT-Connect reports on
   an unsolvable problem) counts as failure.
@@ -34,7 +34,7 @@ RRT-Connect; this backend does that on the AKR joint space:
   rejected path (a corner clipped between discrete checks) triggers another planning
   attempt with a 1.5x margin while time and ``attempts`` remain.
 
-Determinism: OMPL's random generators are seeded from ``problem.seed`` through
+Determinism: OMPL's random generators are seeded from ``query.seed`` through
 ``ompl.util.RNG.setSeed`` before every solve. RRT-Connect's sample sequence is then fixed,
 so when a path is found well within the budget and simplification converges within its
 time, the trajectory is identical run to run. Runs cut short by a timer (the planner's
@@ -54,7 +54,7 @@ import numpy as np
 
 from smmp.goals import goal_reached
 from smmp.kinematics.collision import pair_distances
-from smmp.motion import Deadline, MotionProblem, MotionResult, Trajectory
+from smmp.motion import Deadline, Failure, MotionProblem, MotionQuery, MotionResult, Trajectory, failed
 from smmp.validate import validate
 from smmp_ompl.manifold import chain_error, densify, project
 
@@ -148,17 +148,17 @@ class RRTConnectBackend:
             raise ValueError("rrt-connect: bad constrained_space or base_bounds")
 
     # -- problem set-up ------------------------------------------------------------------
-    def bounds(self, problem: MotionProblem) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, problem: MotionProblem, q_goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         akr, s = problem.akr, self.settings
         lo, hi = akr.compiled.lower.copy(), akr.compiled.upper.copy()
-        ends = np.vstack([problem.q_start, problem.q_goal])
+        ends = np.vstack([problem.q_start, q_goal])
         xy = np.asarray(akr.base_dofs[:2], dtype=int)
         if len(xy) == 2:
             if s.base_bounds == "box":
                 blo, bhi = ends[:, xy].min(0) - s.base_padding, ends[:, xy].max(0) + s.base_padding
             else:
                 blo, bhi = lo[xy], hi[xy]
-            grid = problem.grid
+            grid = problem.scene.grid
             if grid is not None:  # the arena
                 blo = np.maximum(blo, grid.lower)
                 bhi = np.minimum(bhi, grid.lower + np.asarray(grid.shape) * grid.resolution)
@@ -171,56 +171,54 @@ class RRTConnectBackend:
         return lo, hi
 
     # -- the backend ---------------------------------------------------------------------
-    def solve(self, problem: MotionProblem, initialiser=None) -> MotionResult:
+    def solve(self, problem: MotionProblem, query: MotionQuery, initialiser=None) -> MotionResult:
         """Plan ``problem``; ``initialiser`` is not used (RRT-Connect needs no initial guess)."""
         from ompl import util as ou
 
         level = ou.getLogLevel()
         ou.setLogLevel(ou.LOG_NONE)
         try:
-            return self._solve(problem)
+            return self._solve(problem, query)
         finally:
             ou.setLogLevel(level)
 
-    def _solve(self, problem: MotionProblem) -> MotionResult:
+    def _solve(self, problem: MotionProblem, query: MotionQuery) -> MotionResult:
         s = self.settings
         t0 = time.perf_counter()
-        budget = problem.time_budget if s.time_limit <= 0 else min(problem.time_budget, s.time_limit)
+        budget = query.time_budget if s.time_limit <= 0 else min(query.time_budget, s.time_limit)
         deadline = Deadline(budget)
         akr = problem.akr
         compiled = akr.compiled
         info: dict = {"space": "real-vector" if akr.chain_dim == 0 else s.constrained_space, "budget_s": budget}
 
-        def fail(reason: str, attempts: int = 0, trajectory=None) -> MotionResult:
+        def fail(failure: Failure, reason: str, attempts: int = 0) -> MotionResult:
             info["time_s"] = time.perf_counter() - t0
-            return MotionResult(trajectory, False, reason, attempts, time.perf_counter() - t0, info)
+            return failed(failure, reason, iterations=attempts, planning_time_s=time.perf_counter() - t0, info=info)
 
-        if problem.q_goal is None:
-            return fail("no goal configuration (the refiner found none)")
         q_start = np.asarray(problem.q_start, dtype=float).copy()
-        q_goal = np.asarray(problem.q_goal, dtype=float).copy()
+        q_goal = np.asarray(query.q_goal, dtype=float).copy()
         if s.wrap_goal:
             q_goal = wrap_towards(akr, q_goal, q_start)
-            info["goal_wrapped"] = bool(np.any(np.abs(q_goal - problem.q_goal) > 1e-9))
+            info["goal_wrapped"] = bool(np.any(np.abs(q_goal - query.q_goal) > 1e-9))
         if akr.chain_dim > 0:
             if chain_error(akr, q_start) > s.constraint_tolerance:
-                return fail(f"start violates the chain constraint (error {chain_error(akr, q_start):.3g})")
+                return fail(Failure.CHAIN, f"start violates the chain constraint (error {chain_error(akr, q_start):.3g})")
             q_goal, ok = project(akr, q_goal, tolerance=min(1e-6, s.constraint_tolerance))
             if not ok:
-                return fail(f"goal configuration is off the chain manifold (error {chain_error(akr, q_goal):.3g})")
+                return fail(Failure.CHAIN, f"goal configuration is off the chain manifold (error {chain_error(akr, q_goal):.3g})")
             if not goal_reached(akr, q_goal, problem.goal):
-                return fail("goal configuration misses the task goal once projected onto the chain manifold")
+                return fail(Failure.GOAL, "goal configuration misses the task goal once projected onto the chain manifold")
         clear_start, clear_goal = min_clearance(compiled, q_start), min_clearance(compiled, q_goal)
         if clear_start < 0:
-            return fail("start configuration in collision")
+            return fail(Failure.COLLISION, "start configuration in collision")
         if clear_goal < 0:
-            return fail("goal configuration in collision")
+            return fail(Failure.COLLISION, "goal configuration in collision")
         margin = max(0.0, min(s.clearance, START_GOAL_MARGIN * clear_start, START_GOAL_MARGIN * clear_goal))
         info["clearance_m"] = margin
-        lo, hi = self.bounds(problem)
+        lo, hi = self.bounds(problem, q_goal)
         info["base_bounds"] = [lo[akr.base_dofs[:2]].round(3).tolist(), hi[akr.base_dofs[:2]].round(3).tolist()]
 
-        reason = ""
+        failure, reason = Failure.NO_PATH, ""
         attempt = 0
         while attempt < max(1, s.attempts):
             reserve = min(s.simplify_time, 0.2 * deadline.remaining())
@@ -229,22 +227,22 @@ class RRTConnectBackend:
                 break
             attempt += 1
             out = self._plan_once(problem, q_start, q_goal, lo, hi, margin, max(plan_time, MIN_PLAN_TIME),
-                                  deadline, seed=problem.seed * 7919 + attempt)
+                                  deadline, seed=query.seed * 7919 + attempt)
             info.update({f"attempt{attempt}": out["info"]})
             if out["waypoints"] is None:
-                return fail(out["reason"], attempt)
+                return fail(out["failure"], out["reason"], attempt)
             traj = Trajectory(list(compiled.joint_names), out["waypoints"])
             check = validate(problem, traj)
             if check.success:
                 info.update(waypoints=len(traj.waypoints), chain_error=check.checks.get("chain_error", 0.0),
                             time_s=time.perf_counter() - t0)
-                return MotionResult(traj, True, "", attempt, time.perf_counter() - t0, info)
-            reason = f"path rejected by the validator: {check.reason}"
+                return MotionResult(traj, True, iterations=attempt, planning_time_s=time.perf_counter() - t0, info=info)
+            failure, reason = check.failure, f"path rejected by the validator: {check.reason}"
             out["info"]["rejected"] = check.reason
             margin *= MARGIN_GROWTH  # start/goal may now be "invalid": OMPL then reports it
             if margin > MARGIN_GROWTH * max(clear_start, clear_goal, s.clearance):
                 break
-        return fail(reason or f"no solution within {budget:.1f} s", attempt)
+        return fail(failure, reason or f"no solution within {budget:.1f} s", attempt)
 
     def _plan_once(self, problem, q_start, q_goal, lo, hi, margin, plan_time, deadline, seed) -> dict:
         """One OMPL setup and solve; returns waypoints (or None and a reason) and stats."""
@@ -322,10 +320,11 @@ class RRTConnectBackend:
             stats["constraint_calls"] = constraint.calls
         if not ss.haveExactSolutionPath():
             if str(status) in ("Invalid start state", "Invalid goal state"):
-                why = str(status).lower() + f" (clearance {margin:.3g} m)"
+                kind, why = Failure.COLLISION, str(status).lower() + f" (clearance {margin:.3g} m)"
             else:
-                why = f"no solution within {plan_time:.1f} s"
-            return {"waypoints": None, "reason": f"{why} (OMPL: {status})", "info": stats}
+                kind, why = (Failure.TIMEOUT if deadline.expired() else Failure.NO_PATH,
+                             f"no solution within {plan_time:.1f} s")
+            return {"waypoints": None, "failure": kind, "reason": f"{why} (OMPL: {status})", "info": stats}
         t = time.perf_counter()
         simplify = min(s.simplify_time, max(0.0, deadline.remaining()))
         if simplify > 0:
@@ -343,4 +342,4 @@ class RRTConnectBackend:
             W[0] = q_start
             stats["chord_error"] = worst
         stats["waypoints"] = len(W)
-        return {"waypoints": W, "reason": "", "info": stats}
+        return {"waypoints": W, "failure": None, "reason": "", "info": stats}

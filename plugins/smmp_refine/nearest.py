@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from smmp.ik import weighted_distance
-from smmp.refine import GoalRequest, candidate_goals
+from smmp.refine import GoalRequest, GoalSelection, candidate_goals
 
 
 @dataclass
@@ -22,8 +22,8 @@ class NearestGoal:
     collision_margin: float
     base_clearance: float
 
-    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
+    def select_goals(self, request: GoalRequest) -> GoalSelection:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
         q0 = request.problem.q_start
         costs = [weighted_distance(q0, q, request.weights) for q in found]
-        return [found[k] for k in np.argsort(costs, kind="stable")]
+        return GoalSelection(tuple(found[k] for k in np.argsort(costs, kind="stable")))

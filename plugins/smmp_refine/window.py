@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
-from smmp.refine import GoalRequest, candidate_goals
+from smmp.refine import GoalRequest, GoalSelection, candidate_goals
 
 
 def downsample(configs: list[np.ndarray], base_dofs, k: int, rng: np.random.Generator) -> list[np.ndarray]:
@@ -63,10 +63,10 @@ class WindowRefiner:
         found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
         return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng)
 
-    def select_goals(self, request: GoalRequest) -> list[np.ndarray]:
+    def select_goals(self, request: GoalRequest) -> GoalSelection:
         layers = [(request, self._layer(request))]
         if not layers[0][1]:
-            return []
+            return GoalSelection((), {"layers": 1})
         for _ in range(self.window):
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():
@@ -83,7 +83,7 @@ class WindowRefiner:
         cost = [travel(request, start, request, q) for q in layers[0][1]]
         back: list[list[int]] = []
         for (req_a, qa_list), (req_b, qb_list) in zip(layers, layers[1:]):
-            grid, base = req_b.problem.grid, req_b.problem.akr.base_dofs[:2]
+            grid, base = req_b.problem.scene.grid, req_b.problem.akr.base_dofs[:2]
             new_cost, new_back = [], []
             for qb in qb_list:
                 best, arg = np.inf, -1
@@ -111,4 +111,4 @@ class WindowRefiner:
             if k >= 0:
                 best_first[k] = min(best_first[k], c)
         order = np.argsort(best_first, kind="stable")
-        return [layers[0][1][k] for k in order]
+        return GoalSelection(tuple(layers[0][1][k] for k in order), {"layers": len(layers)})

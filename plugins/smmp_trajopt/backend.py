@@ -32,8 +32,8 @@ onto the goal) with a few min-norm Gauss–Newton steps, then the trajectory is 
 densely with the core validator. A collision the validator finds between waypoints adds a
 collision sample at that spot and the problem is re-solved from the current solution
 (``refine_passes`` times at most). Failing that, the next of ``retries`` attempts starts
-from the initial trajectory plus a smooth random bump (seeded by ``problem.seed``).
-Every attempt and pass shares ``problem.time_budget``. The backend never raises for an
+from the initial trajectory plus a smooth random bump (seeded by ``query.seed``).
+Every attempt and pass shares ``query.time_budget``. The backend never raises for an
 unsolvable problem; the result says why it failed.
 """
 
@@ -46,7 +46,8 @@ import numpy as np
 
 from smmp.goals import goal_reached, joint_indices, task_residual
 from smmp.kinematics.collision import distance_rows
-from smmp.motion import Deadline, JointGoal, MotionProblem, MotionResult, Trajectory
+from smmp.motion import (Deadline, Failure, InitialGuess, JointGoal, MotionProblem, MotionQuery, MotionResult,
+                         Trajectory, failed)
 from smmp.optim.rows import CollisionSlots, chain_group, collision_between_group, collision_group, dense_hits
 from smmp.optim.sqp import (
     ConstraintGroup,
@@ -84,12 +85,12 @@ class TrajOptSettings:
     goal_fraction: float = 0.5  # joint goals: bounds at this fraction of the tolerance
     max_iterations: int = 100
     time_limit: float = 80.0  # per SQP solve (the problem's budget caps it)
-    retries: int = 5  # attempts in all (REFERENCE: 5 per action)
+    retries: int = 5  # attempts in all (authors: 5 per action)
     retry_perturbation: float = 0.3  # amplitude (m / rad) of the smooth bump of a retry
     structured_retries: bool = False  # attempts 2 and 3: yaw and arm turn late / early (no gain measured on door)
     project_initial: bool = True  # put the initial trajectory on the chain manifold first
     refine_passes: int = 3  # re-solves after adding samples where the dense check collides
-    constraint_tolerance: float = 5e-3  # REFERENCE; the polish step then tightens the chain
+    constraint_tolerance: float = 5e-3  # docs/reference-setup.md; the polish step then tightens the chain
     min_improve_frac: float = 1e-3  # stop when the predicted merit gain is below this fraction
     trust_region: float = 0.1
     penalty_initial: float = 10.0
@@ -332,9 +333,13 @@ def smooth_bump(rng: np.random.Generator, T: int, scale: np.ndarray) -> np.ndarr
 @dataclass
 class _Attempt:
     W: np.ndarray
+    failure: Failure | None  # None: success
     reason: str
-    success: bool
     info: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return self.failure is None
 
 
 class TrajOptBackend:
@@ -360,38 +365,32 @@ class TrajOptBackend:
             penalty_initial=s.penalty_initial, record_history=False, qp_eps_abs=s.qp_eps, qp_eps_rel=s.qp_eps,
             qp_max_iter=s.qp_max_iter, osqp_settings=dict(s.osqp_settings), qp_solver=qp_solver)
 
-    def initial(self, problem: MotionProblem, initialiser) -> tuple[np.ndarray, str]:
+    def initial(self, problem: MotionProblem, query: MotionQuery, initialiser) -> InitialGuess:
+        """The initialiser's guess (a straight line without one), starting exactly at q_start.
+        A guess of the wrong shape breaks the initialiser's contract: an error, not a fallback."""
         T, n = self.settings.waypoints, problem.akr.nq
-        note = ""
-        W = None
-        if initialiser is not None:
-            try:
-                W = np.asarray(initialiser.initial_trajectory(problem, T), dtype=float)
-                note = getattr(initialiser, "last_note", "") or ""
-            except Exception as exc:  # a broken initialiser must not kill the plan
-                note = f"initialiser failed ({type(exc).__name__}: {exc}); using a straight line"
-                W = None
-        if W is None or W.shape != (T, n) or not np.all(np.isfinite(W)):
-            goal = problem.q_start if problem.q_goal is None else problem.q_goal
+        if initialiser is None:
             s = np.linspace(0.0, 1.0, T)[:, None]
-            W = (1 - s) * problem.q_start[None] + s * np.asarray(goal)[None]
-        W = W.copy()
+            guess = InitialGuess((1 - s) * problem.q_start[None] + s * np.asarray(query.q_goal)[None])
+        else:
+            guess = initialiser.initial_trajectory(problem, query, T)
+        W = np.array(guess.waypoints, dtype=float)
+        if W.shape != (T, n) or not np.all(np.isfinite(W)):
+            raise ValueError(f"initialiser returned waypoints of shape {W.shape} (expected {(T, n)}, finite)")
         W[0] = problem.q_start
-        return W, note
+        return InitialGuess(W, guess.fallback)
 
-    def solve(self, problem: MotionProblem, initialiser) -> MotionResult:
+    def solve(self, problem: MotionProblem, query: MotionQuery, initialiser) -> MotionResult:
         t_start = time.perf_counter()
-        deadline = Deadline(problem.time_budget)
+        deadline = Deadline(query.time_budget)
         s = self.settings
         info: dict = {"attempts": [], "waypoints": s.waypoints}
-        try:
-            W0, note = self.initial(problem, initialiser)
-        except Exception as exc:  # pragma: no cover - defensive
-            return MotionResult(None, False, f"no initial trajectory: {exc}", 0, time.perf_counter() - t_start, info)
-        if note:
-            info["initialiser_note"] = note
+        guess = self.initial(problem, query, initialiser)
+        W0 = guess.waypoints
+        if guess.fallback:
+            info["initialiser_fallback"] = guess.fallback
         base = TrajOptProblem(problem, s)
-        rng = np.random.default_rng([int(problem.seed), 7])
+        rng = np.random.default_rng([int(query.seed), 7])
         scale = np.full(problem.akr.nq, s.retry_perturbation)
         scale[list(problem.akr.object_dofs)] = 0.0
         best: _Attempt | None = None
@@ -415,28 +414,30 @@ class TrajOptBackend:
                 best = res
         elapsed = time.perf_counter() - t_start
         if best is None:
-            return MotionResult(None, False, f"timeout: no attempt within the time budget {problem.time_budget:g} s",
-                                iterations, elapsed, info)
+            return failed(Failure.TIMEOUT, f"timeout: no attempt within the time budget {query.time_budget:g} s",
+                          iterations=iterations, planning_time_s=elapsed, info=info)
         traj = Trajectory(problem.joint_names, best.W)
-        reason = "" if best.success else best.reason
-        if not best.success and deadline.expired():
-            reason = f"timeout after {len(info['attempts'])} attempt(s): {best.reason}"
-        return MotionResult(traj, best.success, reason, iterations, elapsed, info)
+        if best.success:
+            return MotionResult(traj, True, iterations=iterations, planning_time_s=elapsed, info=info)
+        if deadline.expired():
+            return failed(Failure.TIMEOUT, f"timeout after {len(info['attempts'])} attempt(s): {best.reason}", traj,
+                          iterations=iterations, planning_time_s=elapsed, info=info)
+        return failed(best.failure, best.reason, traj, iterations=iterations, planning_time_s=elapsed, info=info)
 
     def _attempt(self, problem: MotionProblem, tp: TrajOptProblem, x0: np.ndarray, deadline: Deadline) -> _Attempt:
         s = self.settings
         x = x0.reshape(-1)
         log: dict = {"iterations": 0, "qp_solves": 0, "passes": 0}
         W = x0
-        reason = "not solved"
+        failure, reason = Failure.NOT_CONVERGED, "not solved"
         for p in range(s.refine_passes + 1):
             if deadline.expired():
-                reason = f"timeout ({reason})"
+                failure, reason = Failure.TIMEOUT, f"timeout ({reason})"
                 break
             try:
                 r = solve_sqp(tp.sqp, x, self.sqp_settings(min(s.time_limit, deadline.remaining())))
             except ValueError as exc:  # malformed numbers (NaN from a degenerate model): a failure
-                return _Attempt(W, f"optimiser error: {exc}", False, log)
+                return _Attempt(W, Failure.NOT_CONVERGED, f"optimiser error: {exc}", log)
             log["iterations"] += r.iterations
             log["qp_solves"] += r.qp_solves
             log["passes"] = p + 1
@@ -449,22 +450,22 @@ class TrajOptBackend:
             if not r.feasible:
                 worst = max(r.violations, key=r.violations.get) if r.violations else "?"
                 reason = f"did not converge ({r.status}): {worst} violation {r.max_violation:.3g}"
-                if worst.startswith("collision"):
+                if worst.startswith("collision"):  # a group name of TrajOptProblem, not a message
                     reason += " m" + worst_pair(tp, x.reshape(tp.T, tp.n))
-                return _Attempt(W, reason, False, log)
+                return _Attempt(W, Failure.NOT_CONVERGED, reason, log)
             check = validate(problem, Trajectory(problem.joint_names, W))
             if check.success:
-                return _Attempt(W, "", True, log)
-            reason = check.reason
-            if not reason.startswith("collision"):
-                return _Attempt(W, reason, False, log)
+                return _Attempt(W, None, "", log)
+            failure, reason = check.failure, check.reason
+            if failure is not Failure.COLLISION:
+                return _Attempt(W, failure, reason, log)
             hits = dense_hits(problem.akr.compiled, W, sampling_resolution(problem.safety_distance))
             if not hits or p == s.refine_passes:
                 break
             tp = tp.with_samples([h[0] for h in hits], [h[1] for h in hits])
             x = W.reshape(-1)
             log["added_samples"] = log.get("added_samples", 0) + len(hits)
-        return _Attempt(W, reason, False, log)
+        return _Attempt(W, failure, reason, log)
 
 
 def _have_piqp() -> bool:
@@ -474,6 +475,6 @@ def _have_piqp() -> bool:
 
 
 def _rank(a: _Attempt) -> tuple:
-    """Order of failed attempts for the report: later (more refined) checks first."""
-    order = ("did not converge", "optimiser error", "timeout")
-    return (any(a.reason.startswith(o) for o in order), a.info.get("iterations", 0))
+    """Order of failed attempts for the report: those that passed the optimiser and failed
+    a later (validator) check first."""
+    return (a.failure in (Failure.NOT_CONVERGED, Failure.TIMEOUT), a.info.get("iterations", 0))

@@ -27,7 +27,7 @@ def params() -> tuple[Param, ...]:
     d = _defaults()
     kinds = "[base x/y, base yaw, arm, object]"
     return (
-        Param("waypoints", "int", d.waypoints, "T, waypoints of the trajectory (REFERENCE: 30)"),
+        Param("waypoints", "int", d.waypoints, "T, waypoints of the trajectory (authors: 30)"),
         Param("velocity_weights", "list[float]", list(d.velocity_weights), f"W_v diagonal per DoF kind {kinds}"),
         Param("acceleration_weights", "list[float]", list(d.acceleration_weights), f"W_a diagonal per DoF kind {kinds}"),
         Param("max_step", "list[float]", list(d.max_step), f"velocity limit per waypoint step {kinds} (m or rad)"),
@@ -40,14 +40,14 @@ def params() -> tuple[Param, ...]:
         Param("chain_weight", "float", d.chain_weight, "penalty weight of the chain constraint rows"),
         Param("goal_weight", "float", d.goal_weight, "penalty weight of pose-goal rows"),
         Param("goal_fraction", "float", d.goal_fraction, "joint goals: final value within this fraction of the tolerance"),
-        Param("max_iterations", "int", d.max_iterations, "SQP convexifications per solve (REFERENCE: 100)"),
+        Param("max_iterations", "int", d.max_iterations, "SQP convexifications per solve (authors: 100)"),
         Param("time_limit", "float", d.time_limit, "seconds per SQP solve (the action's time budget caps it)"),
-        Param("retries", "int", d.retries, "attempts per action, later ones from a perturbed initialisation (REFERENCE: 5)"),
+        Param("retries", "int", d.retries, "attempts per action, later ones from a perturbed initialisation (authors: 5)"),
         Param("retry_perturbation", "float", d.retry_perturbation, "amplitude of a retry's smooth random bump (m, rad)"),
         Param("refine_passes", "int", d.refine_passes, "re-solves after adding samples where the dense check collides"),
         Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance"),
         Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)"),
-        Param("penalty_initial", "float", d.penalty_initial, "initial l1 penalty coefficient (REFERENCE: 10)"),
+        Param("penalty_initial", "float", d.penalty_initial, "initial l1 penalty coefficient (authors: 10)"),
         Param("qp_solver", "str", d.qp_solver, "QP of each convexification: piqp (interior point) or osqp "
               "(ADMM, set up once and warm-started)", choices=("piqp", "osqp")),
     )

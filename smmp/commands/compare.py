@@ -21,7 +21,7 @@ def register(sub) -> None:
                                    "every finished trial is kept in OUT/trials.jsonl and a re-run resumes. "
                                    "Prints a table and writes OUT/summary.csv, OUT/summary.md and plots.")
     p.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS),
-                   help="comma-separated problem folders or names under problems/ (default: %(default)s)")
+                   help="comma-separated problem folders or names (current folder, $SMMP_PROBLEMS, shipped; default: %(default)s)")
     p.add_argument("--methods", default=None,
                    help="comma-separated method names (default: every registered method)")
     p.add_argument("--stack", action="append", default=[], metavar="FILE",
@@ -37,13 +37,9 @@ def register(sub) -> None:
 
 
 def resolve_problem(name: str) -> str:
-    path = Path(name)
-    if path.exists():
-        return str(path)
-    candidate = Path("problems") / name
-    if candidate.exists():
-        return str(candidate)
-    raise SmmpError(f"--problems: no problem folder {name!r} (looked at {path} and {candidate})")
+    from smmp.locate import find_problem
+
+    return str(find_problem(name, what="--problems").resolve())
 
 
 def stack_specs(args, registry) -> dict[str, dict]:

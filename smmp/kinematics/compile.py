@@ -14,7 +14,8 @@ Jacobians and collision queries. Conventions:
 - geometry: Box/Sphere/Cylinder/Capsule map to coal shapes (cylinder and capsule along z;
   coal takes the full cylinder length and the capsule's segment length, as our shapes do);
   a Mesh is loaded once per (file, scale) and replaced by its convex hull, because BVH
-  distances are slow and not differentiable (STACK.md §2).
+  distances are slow (about 200 µs for a 1,000-triangle mesh against a box, 3–9 µs for its
+  hull) and their witness points jump between triangles, so their gradients are useless.
 - collision pairs: every geometry on a moving link vs every static geometry, plus self pairs
   between links that are neither rigidly fixed together nor directly connected by a moving
   joint (geometry-less links, such as tool frames or inversion helpers, are transparent

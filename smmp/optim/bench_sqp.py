@@ -18,19 +18,7 @@ import time
 
 import numpy as np
 
-from smmp.optim.sqp import (
-    ConstraintGroup,
-    SparsityPattern,
-    SQPProblem,
-    SQPSettings,
-    acceleration_limit_rows,
-    pin_waypoint,
-    smoothness_cost,
-    solve_sqp,
-    stack_linear,
-    velocity_limit_rows,
-    waypoint_bounds,
-)
+from smmp.optim import sqp
 
 N_DOF = 12
 LINK = 0.35
@@ -61,14 +49,14 @@ def _chain_points(q: np.ndarray):
 
 def build_problem(T: int = 30):
     n = N_DOF
-    P = smoothness_cost(T, n, vel_weights=np.sqrt(5.0), acc_weights=np.sqrt(5.0))
+    P = sqp.smoothness_cost(T, n, vel_weights=np.sqrt(5.0), acc_weights=np.sqrt(5.0))
     qmin = np.r_[-10, -10, -np.pi, np.full(9, -np.pi)]
     qmax = -qmin
-    lb, ub = waypoint_bounds(T, qmin, qmax)
+    lb, ub = sqp.waypoint_bounds(T, qmin, qmax)
     start = np.zeros(n)
     start[3:6] = [0.3, -0.2, 0.1]
-    lb, ub = pin_waypoint(lb, ub, n, 0, start)
-    linear = stack_linear(velocity_limit_rows(T, n, 0.5), acceleration_limit_rows(T, n, 0.3))
+    lb, ub = sqp.pin_waypoint(lb, ub, n, 0, start)
+    linear = sqp.stack_linear(sqp.velocity_limit_rows(T, n, 0.5), sqp.acceleration_limit_rows(T, n, 0.3))
 
     def collision(x):
         q = x.reshape(T, n)
@@ -95,26 +83,26 @@ def build_problem(T: int = 30):
         return pts[0, 3] - target, jac[0, 3]
 
     groups = [
-        ConstraintGroup("collision", "ineq", SparsityPattern.waypoint_rows(T, n, 4), collision),
-        ConstraintGroup("goal", "eq", SparsityPattern.waypoint_rows(T, n, 2, waypoints=[T - 1]), goal),
+        sqp.ConstraintGroup("collision", "ineq", sqp.SparsityPattern.waypoint_rows(T, n, 4), collision),
+        sqp.ConstraintGroup("goal", "eq", sqp.SparsityPattern.waypoint_rows(T, n, 2, waypoints=[T - 1]), goal),
     ]
     x0 = np.linspace(start, np.r_[3.0, 0.3, 0.0, start[3:6], np.zeros(6)], T).ravel()
-    return SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups), x0
+    return sqp.SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups), x0
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--T", type=int, default=30)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--min-trust", type=float, default=SQPSettings.trust_region_min)
+    ap.add_argument("--min-trust", type=float, default=sqp.SQPSettings.trust_region_min)
     args = ap.parse_args(argv)
     problem, x0 = build_problem(args.T)
-    settings = SQPSettings(trust_region_min=args.min_trust)
+    settings = sqp.SQPSettings(trust_region_min=args.min_trust)
     print(f"N = {problem.n_vars} variables, linear rows = {problem.linear.rows}")
     rows = []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
-        r = solve_sqp(problem, x0, settings)
+        r = sqp.solve_sqp(problem, x0, settings)
         wall = time.perf_counter() - t0
         other = wall - r.callback_time_s - r.qp_time_s
         rows.append((wall, r.callback_time_s, r.qp_time_s, other, r.iterations, r.qp_solves))

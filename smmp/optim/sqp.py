@@ -231,7 +231,7 @@ class SQPProblem:
 
 @dataclass
 class SQPSettings:
-    """Settings of :func:`solve_sqp`. Defaults follow ``REFERENCE.md`` (the authors'
+    """Settings of :func:`solve_sqp`. Defaults follow docs/reference-setup.md (the authors'
     TrajOpt settings) where it states them, TrajOpt's own defaults elsewhere.
 
     ``trust_region_min`` is 1e-3 rather than the authors' 0.01 or TrajOpt's 1e-4: the
@@ -244,19 +244,19 @@ class SQPSettings:
     1e-4, 1e-3 and 1e-2, the worst case took 108 / 51 / 31 QP solves.
     """
 
-    max_iterations: int = 100  # convexifications (REFERENCE: 100 benchmark, 500 household)
-    time_limit_s: float = 80.0  # REFERENCE: 80 s per solve
+    max_iterations: int = 100  # convexifications (authors: 100 benchmark, 500 household)
+    time_limit_s: float = 80.0  # authors: 80 s per solve
     trust_region_initial: float = 0.1
     trust_region_min: float = 1e-3
     trust_region_max: float = 10.0
-    trust_expand: float = 1.5  # REFERENCE
-    trust_shrink: float = 0.5  # REFERENCE
+    trust_expand: float = 1.5  # authors (docs/reference-setup.md)
+    trust_shrink: float = 0.5  # authors (docs/reference-setup.md)
     improve_ratio_threshold: float = 0.25  # TrajOpt
     min_approx_improve: float = 1e-4  # TrajOpt: absolute predicted-merit improvement
     min_approx_improve_frac: float = 1e-5  # relative to |merit|; TrajOpt: disabled
     step_tolerance: float = 1e-5  # ‖x_{k+1} − x_k‖∞ below this ends the inner loop
-    constraint_tolerance: float = 5e-3  # REFERENCE
-    penalty_initial: float = 10.0  # REFERENCE (coefficient 10)
+    constraint_tolerance: float = 5e-3  # authors (docs/reference-setup.md)
+    penalty_initial: float = 10.0  # authors: coefficient 10 (docs/reference-setup.md)
     penalty_increase: float = 10.0  # TrajOpt merit_coeff_increase_ratio
     penalty_max: float = 1e5  # 4 increases from 10 (TrajOpt allows 5)
     # OSQP accuracy. 1e-3 took half the ADMM iterations of 1e-4 on the synthetic benchmark
@@ -361,7 +361,7 @@ def smoothness_cost(T: int, n: int, vel_weights, acc_weights) -> sp.csc_matrix:
 
     ``vel_weights``/``acc_weights`` are the diagonals of ``W_v``/``W_a`` (scalar or one per
     DoF); they enter squared. A TrajOpt-style cost coefficient ``k`` (cost ``k·δq²``, the
-    REFERENCE "coefficient 5") corresponds to a weight ``sqrt(k)``.
+    the authors' "coefficient 5", docs/reference-setup.md) corresponds to a weight ``sqrt(k)``.
     """
     wv = _per_dof(vel_weights, n, "smoothness_cost vel_weights")
     wa = _per_dof(acc_weights, n, "smoothness_cost acc_weights")
