@@ -10,7 +10,6 @@ end of a trajectory.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -66,19 +65,11 @@ def base_grid(problem, static):
     return OccupancyGrid.from_predicate((arena.x[0], arena.y[0]), (arena.x[1], arena.y[1]), pred, GRID_RESOLUTION)
 
 
-def base_pose_checker(problem, static, clearance: float = 0.0):
-    """``free(x, y, yaw) -> bool``: the base's own box footprint clear of every obstacle
-    footprint (2-D, exact for the box at that yaw) by ``clearance``."""
-    from smmp.basegrid import Box2D, blocked_predicate
+def base_footprint(problem, static) -> "BaseFootprint":
+    """The base's own box footprint among every obstacle footprint (2-D, exact at any yaw)."""
+    from smmp.basegrid import BaseFootprint
 
-    obstacles = footprint_obstacles(static, _base_top(problem.robot))
-    half = tuple(problem.robot.footprint)
-
-    def free(x: float, y: float, yaw: float) -> bool:
-        pred = blocked_predicate(obstacles, footprint=Box2D((0.0, 0.0), half, float(yaw)), inflation=clearance)
-        return not bool(pred(np.array([[x, y]]))[0])
-
-    return free
+    return BaseFootprint(tuple(footprint_obstacles(static, _base_top(problem.robot))), tuple(problem.robot.footprint))
 
 
 def _robot_values(akr, q) -> dict[str, float]:
@@ -98,7 +89,6 @@ class ActionProblem:
     fixed: dict[int, float]
     weights: np.ndarray
     seed_reach: tuple[float, float] = SEED_REACH  # IK base seeds in this annulus around target_xy
-    base_free: Callable[[float, float, float], bool] | None = None  # footprint test for IK seeds
     carried_base: tuple[float, float, float] | None = None  # base pose moved rigidly with the grasped link
 
 
@@ -149,11 +139,12 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
-    scene = SceneContext(grid=base_grid(problem, static), base_region=base_region(obj, action))
+    scene = SceneContext(grid=base_grid(problem, static), footprint=base_footprint(problem, static),
+                         base_region=base_region(obj, action))
     mp = MotionProblem(action=str(action), akr=akr, q_start=q_start, goal=goal,
                        safety_distance=settings.safety_distance, scene=scene)
     return ActionProblem(action, mp, np.asarray(target_xy, dtype=float), fixed, weights,
-                         seed_reach, base_pose_checker(problem, static), carried)
+                         seed_reach, carried)
 
 
 def base_region(obj, action: Action):

@@ -532,3 +532,73 @@ def _shortcut_with_endpoints(grid, pts, s_snap, g_snap, centres):
     keep = np.ones(len(out), bool)
     keep[1:] = np.any(np.abs(np.diff(out, axis=0)) > 1e-12, axis=1)
     return out[keep]
+
+
+# --------------------------------------------------------------------------------------
+# The base's box footprint at any yaw, and a yaw schedule along a path
+# --------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BaseFootprint:
+    """The base's box footprint among the 2-D obstacle footprints: exact for every yaw.
+
+    The occupancy grid inflates by the base's half *width* so that A* finds the paths the
+    base can take when it turns the right way; whether it does is this model's question.
+    """
+
+    obstacles: tuple[Box2D | Disc2D, ...]
+    half_extents: tuple[float, float]
+
+    def blocked(self, xy, yaw: float, clearance: float = 0.0) -> np.ndarray:
+        """``(k,)`` bool: the box at each of ``xy`` (k, 2) with heading ``yaw`` comes closer
+        than ``clearance`` to (or overlaps) an obstacle."""
+        box = Box2D((0.0, 0.0), tuple(self.half_extents), float(yaw))
+        return blocked_predicate(self.obstacles, footprint=box, inflation=clearance)(np.asarray(xy, float))
+
+    def free(self, x: float, y: float, yaw: float, clearance: float = 0.0) -> bool:
+        return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+
+
+def yaw_schedule(footprint: BaseFootprint, points: np.ndarray, yaw_start: float, yaw_goal: float,
+                 limits: tuple[float, float], max_step: float, clearance: float = 0.0,
+                 bins: int = 72, pull: float = 0.1) -> np.ndarray | None:
+    """A heading per point of a base path that keeps the box footprint free.
+
+    Dynamic programming over ``bins`` headings within the yaw joint's ``limits`` (a yaw
+    joint with limits cannot wrap, so turning from 3 to −3 rad is 6 rad of motion): the
+    least total turning, plus ``pull`` times the distance from the straight start-to-goal
+    schedule, with at most ``max_step`` rad between consecutive points and the first and
+    last headings fixed. Points where the start or goal heading itself is blocked keep
+    their heading (the caller's start and goal are collision-free configurations). None
+    when no schedule keeps every interior point free.
+    """
+    pts = np.asarray(points, float)
+    T = len(pts)
+    lo, hi = float(limits[0]), float(limits[1])
+    if T < 3 or not np.isfinite(lo) or not np.isfinite(hi):
+        return None
+    cand = np.linspace(lo, hi, bins)
+    linear = np.linspace(yaw_start, yaw_goal, T)
+    yaws = [np.array([yaw_start])] + [cand] * (T - 2) + [np.array([yaw_goal])]
+    inner = ~np.stack([footprint.blocked(pts[1:-1], y, clearance) for y in cand], axis=1)  # (T - 2, bins)
+    free = [np.ones(1, bool), *inner, np.ones(1, bool)]
+    cost = np.zeros(1)
+    back: list[np.ndarray] = []
+    for t in range(1, T):
+        step = np.abs(yaws[t][:, None] - yaws[t - 1][None, :])  # (new, previous)
+        total = cost[None, :] + step
+        total[step > max_step + 1e-9] = np.inf
+        best = np.argmin(total, axis=1)
+        cost = total[np.arange(len(yaws[t])), best] + pull * np.abs(yaws[t] - linear[t])
+        cost[~free[t]] = np.inf
+        back.append(best)
+    if not np.isfinite(cost[0]):
+        return None
+    out = np.empty(T)
+    k = 0
+    for t in range(T - 1, 0, -1):
+        out[t] = yaws[t][k]
+        k = back[t - 1][k]
+    out[0] = yaw_start
+    return out

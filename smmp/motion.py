@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Protocol
 import numpy as np
 
 if TYPE_CHECKING:  # types only: the contract names them, the core builds them elsewhere
-    from smmp.basegrid import OccupancyGrid
+    from smmp.basegrid import BaseFootprint, OccupancyGrid
     from smmp.kinematics.akr import AKR
     from smmp.problem import Region
 
@@ -73,13 +73,15 @@ class SceneContext:
     """What an action's scene offers planners besides the AKR's collision model.
 
     ``grid`` is the occupancy grid of the inflated base footprint (A* initialisation,
-    reachability of goals); ``base_region`` is the region the baselines (BL1/BL2) sample
+    reachability of goals); ``footprint`` the base's exact box footprint among the
+    obstacles, at any yaw (IK seeds, headings along a path); ``base_region`` is the region the baselines (BL1/BL2) sample
     this action's base goal from (the object's ``reach`` region for pick-akr, its
     ``final`` region, or the one serving the goal, for place-akr), None where the problem
     folder gives none.
     """
 
     grid: OccupancyGrid | None = None
+    footprint: BaseFootprint | None = None
     base_region: Region | None = None
 
 

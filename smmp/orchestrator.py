@@ -132,7 +132,7 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
     """
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=ap.base_free,
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free,
                          near=ap.carried_base)
 
     def next_request(q: np.ndarray):

@@ -18,7 +18,7 @@ from smmp.errors import SmmpError
 from smmp.plots import save_figure
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import inv
-from smmp.world import half_extents, initial_world, object_link_poses
+from smmp.world import floor_pose, half_extents, initial_world, object_link_poses
 
 _CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
 
@@ -81,8 +81,7 @@ def frames(problem, result: dict) -> list[Frame]:
             objects = []
             for name, obj in problem.scene.objects.items():
                 objects += _shapes(obj.tree, object_link_poses(problem, world, name))
-            out.append(Frame(i, step["action"], np.array([base.get("base_x", 0), base.get("base_y", 0),
-                                                         base.get("base_yaw", 0)]), _shapes(robot.tree, rposes), objects))
+            out.append(Frame(i, step["action"], floor_pose(base), _shapes(robot.tree, rposes), objects))
         if step["verb"] == "pick-akr" and step["success"]:
             obj_name = step["object"]
             link = problem.object(obj_name).grasps[step["param"]].link

@@ -41,9 +41,17 @@ class WorldState:
         return w
 
 
+FLOOR_POSE_JOINTS = ("base_x", "base_y", "base_yaw")  # the base joints a floor pose (x, y, yaw) sets
+
+
 def base_pose_values(pose: tuple[float, float, float]) -> dict[str, float]:
     """Virtual base joint values of a floor pose (x, y, yaw); any other base joint stays 0."""
-    return {"base_x": float(pose[0]), "base_y": float(pose[1]), "base_yaw": float(pose[2])}
+    return {name: float(v) for name, v in zip(FLOOR_POSE_JOINTS, pose)}
+
+
+def floor_pose(values) -> np.ndarray:
+    """The floor pose (x, y, yaw) of virtual base joint values (missing ones are 0)."""
+    return np.array([float(values.get(name, 0.0)) for name in FLOOR_POSE_JOINTS])
 
 
 def initial_world(problem, base_pose: tuple[float, float, float]) -> WorldState:

@@ -215,3 +215,28 @@ def test_box_footprint_is_an_exact_minkowski_test():
 def test_predicate_shape_is_checked():
     with pytest.raises(ValueError, match="shape"):
         OccupancyGrid.from_predicate(LOWER, UPPER, lambda xy: np.zeros(3, bool))
+
+
+def test_yaw_schedule_turns_a_long_base_lengthwise_through_a_narrow_gap():
+    """A 1.0 x 0.6 m base crossing a wall through a 0.8 m gap must pass it lengthwise
+    (yaw near 0 along x), although it starts and ends sideways (yaw pi/2)."""
+    from smmp.basegrid import BaseFootprint, yaw_schedule
+
+    walls = (Box2D((0.0, 1.4), (0.05, 1.0)), Box2D((0.0, -1.4), (0.05, 1.0)))  # gap y in [-0.4, 0.4]
+    fp = BaseFootprint(walls, (0.5, 0.3))
+    xs = np.linspace(-1.5, 1.5, 25)
+    pts = np.stack([xs, np.zeros_like(xs)], axis=1)
+    yaw = yaw_schedule(fp, pts, np.pi / 2, np.pi / 2, (-np.pi, np.pi), max_step=0.5)
+    assert yaw is not None and yaw[0] == yaw[-1] == np.pi / 2
+    assert all(fp.free(x, y, a) for (x, y), a in zip(pts, yaw))
+    assert np.max(np.abs(np.diff(yaw))) <= 0.5 + 1e-9
+    assert abs(np.sin(yaw[12])) < 0.35  # lengthwise in the gap
+    assert not fp.free(0.0, 0.0, np.pi / 2)  # sideways it would not fit
+
+
+def test_yaw_schedule_reports_a_gap_no_heading_fits():
+    from smmp.basegrid import BaseFootprint, yaw_schedule
+
+    walls = (Box2D((0.0, 1.2), (0.05, 1.0)), Box2D((0.0, -1.2), (0.05, 1.0)))  # gap 0.4 m: too narrow
+    pts = np.stack([np.linspace(-1.5, 1.5, 25), np.zeros(25)], axis=1)
+    assert yaw_schedule(BaseFootprint(walls, (0.5, 0.3)), pts, 0.0, 0.0, (-np.pi, np.pi), 0.5) is None

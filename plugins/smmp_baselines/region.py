@@ -3,7 +3,7 @@
 Non-SMMP baselines need the base pose for reaching the handle and the base pose after
 opening (paper, "Comparisons with Baselines"); they are sampled from the regions of the
 problem folder (``objects.<name>.regions.reach`` / ``.final``, handed over as
-``MotionProblem.base_region``). As the authors did (docs/reference-setup.md): whole-body IK from
+``MotionProblem.scene.base_region``). As the authors did (docs/reference-setup.md): whole-body IK from
 random seeds whose base is uniform in the region (arm near its current configuration,
 object joints at their goal values), up to ``max_tries`` tries or ``max_solutions``
 collision-free solutions, ranked by how far the base moved from its seed, ties (and the

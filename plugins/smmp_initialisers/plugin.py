@@ -15,5 +15,8 @@ def smmp_initialisers():
         Component("initialiser", "astar", AStarInitialiser, (
             Param("snap_radius", "float", 0.45, "start/goal in a blocked cell snap to a free one this close (m)"),
             Param("shortcut", "bool", True, "shortcut the A* cell path"),
-        ), summary="base x, y along an A* path on the occupancy grid; yaw, arm, object interpolated"),
+            Param("max_yaw_step", "float", 0.5, "largest heading change between waypoints (rad) of the yaw schedule"),
+            Param("free_turning", "bool", False,
+                  "turn the base only where its box footprint stays clear (else: yaw interpolated linearly)"),
+        ), summary="base x, y along an A* path on the occupancy grid, yaw where the base box fits; arm, object interpolated"),
     ]

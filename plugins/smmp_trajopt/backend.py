@@ -115,7 +115,7 @@ def _per_kind(akr, values, what: str) -> np.ndarray:
     base = list(akr.base_dofs)
     names = akr.compiled.joint_names
     for i in base:
-        prismatic = names[i] in ("base_x", "base_y", "base_z")
+        prismatic = akr.tree.joints[names[i]].type == "prismatic"
         out[i] = vals[0] if prismatic else vals[1]
     out[list(akr.arm_dofs)] = vals[2]
     return out
