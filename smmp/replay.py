@@ -1,0 +1,82 @@
+"""Rebuild each action of a result file as the planner saw it: its AKR and motion problem.
+
+A result file holds joint names and waypoints per action, not the models. The orchestrator's
+own steps rebuild them: the world at the plan's start, then per action
+``build_action_problem`` (the AKR with its collision model and allowed-collision rules) and
+``apply_action`` at the action's last waypoint. So the 3D replay draws, the clearance plot
+measures and the exporter times exactly the geometry and limits the validator judged.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from smmp.actions import ActionSpec, PlanningSettings, apply_action, build_action_problem, parse_action
+from smmp.errors import SmmpError
+from smmp.motion import MotionProblem, Trajectory
+from smmp.world import WorldState, initial_world
+
+_ACTION = re.compile(r"^\s*([a-z-]+)\s*\(\s*([^,()]+?)\s*,\s*([^,()]+?)\s*\)\s*$")
+
+
+@dataclass(frozen=True)
+class ReplayedStep:
+    """One action of a result with a trajectory: the motion problem it was planned in."""
+
+    index: int  # position in ``result["steps"]``
+    action: str
+    success: bool
+    spec: ActionSpec
+    problem: MotionProblem
+    trajectory: Trajectory
+    world: WorldState  # the world before the action
+
+    @property
+    def compiled(self):
+        return self.problem.akr.compiled
+
+
+def action_spec(problem, text: str, where: str) -> ActionSpec:
+    """``pick-akr(door, handle)`` (how results name actions) back to an :class:`ActionSpec`."""
+    m = _ACTION.match(text)
+    if not m:
+        raise SmmpError(f"{where}: action {text!r}: expected 'verb(object, grasp|goal)'")
+    return parse_action(problem, m.group(1), (m.group(2), m.group(3)))
+
+
+def replay(problem, result: dict, settings: PlanningSettings | None = None, where: str = "result") -> list[ReplayedStep]:
+    """The steps of ``result`` that have a trajectory, each in its rebuilt motion problem."""
+    settings = settings or PlanningSettings()
+    try:
+        world = initial_world(problem, tuple(float(v) for v in result["start"]))
+    except (TypeError, ValueError, IndexError):
+        raise SmmpError(f"{where}: start: expected [x, y, yaw], got {result.get('start')!r}") from None
+    out = []
+    for i, step in enumerate(result["steps"]):
+        if not isinstance(step, dict) or "action" not in step:
+            raise SmmpError(f"{where}: steps[{i}]: not a step record (no 'action')")
+        traj = step.get("trajectory")
+        if not traj:
+            break
+        spec = action_spec(problem, str(step["action"]), f"{where}: steps[{i}]")
+        ap = build_action_problem(problem, world, spec, settings, seed=0)
+        trajectory = _trajectory(traj, ap.problem, f"{where}: steps[{i}].trajectory")
+        out.append(ReplayedStep(i, str(step["action"]), bool(step.get("success")), spec, ap.problem, trajectory, world))
+        if not step.get("success"):
+            break
+        world = apply_action(problem, world, ap, trajectory.waypoints[-1])
+    return out
+
+
+def _trajectory(traj, mp: MotionProblem, where: str) -> Trajectory:
+    try:
+        names = [str(n) for n in traj["joint_names"]]
+        W = np.asarray(traj["waypoints"], dtype=float)
+    except (KeyError, TypeError, ValueError):
+        raise SmmpError(f"{where}: expected joint_names and numeric waypoints") from None
+    if names != list(mp.joint_names) or W.ndim != 2 or W.shape[1] != len(names) or len(W) == 0:
+        raise SmmpError(f"{where}: joints {names} do not match the action's AKR ({', '.join(mp.joint_names)})")
+    return Trajectory(names, W)

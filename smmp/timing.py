@@ -1,0 +1,164 @@
+"""Time-parameterisation of validated paths: when each waypoint is reached, within limits.
+
+A plan ends as waypoints without time. :func:`time_parameterise` turns one action's
+waypoints into a trajectory a controller can follow: a cubic spline through the waypoints
+and through ``DENSIFY - 1`` evenly spaced points on each straight segment between them (a C2
+path, so that bounded accelerations can follow it without stopping at every waypoint, and
+one that stays within about a centimetre of the validated piecewise-linear path; the
+validator accepts the timed samples too, see tests/test_timing.py) traversed as fast as
+joint velocity and acceleration limits allow, by TOPP-RA
+(``toppra``, time-optimal path parameterisation by reachability analysis; Pham & Pham,
+IEEE T-RO 2018). The path is parameterised by the fractional waypoint index, the
+validator's own convention (``smmp.validate.dense_samples``), so every sample records where
+on the validated path it is; it starts and ends at rest.
+
+Limits come from the compiled model of the action (``CompiledModel.velocity``: the robot's
+base and arm limits and the object joints' URDF ``velocity``) and from
+:func:`acceleration_limits`. Neither URDF nor our robot models declare accelerations, so a
+joint without one gets ``velocity / ACCEL_RAMP_S``: it may reach its velocity limit from rest
+in ``ACCEL_RAMP_S`` = 1 s. For the mobile UR5e that is 3.14 rad/s^2 per arm joint (URScript's
+default ``movej`` acceleration is 1.4 rad/s^2, the arm's rated limits are higher), 5 m/s^2
+and 5 rad/s^2 for the virtual base, 1 rad/s^2 for the door hinge. A robot model may declare
+its own through an ``acceleration`` mapping (joint name -> limit), which takes precedence.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from smmp.errors import SmmpError
+from smmp.motion import Trajectory
+
+ACCEL_RAMP_S = 1.0  # s from rest to the velocity limit, for joints without an acceleration limit
+UNLIMITED = 1e3  # stands in for an infinite limit (a joint without a URDF velocity)
+DEFAULT_DT = 0.01  # s between exported samples (100 Hz)
+DENSIFY = 4  # spline knots per waypoint segment: 1 passes 3.6 cm off the door plan's chords, 4 under 1 cm
+#: (TOPP-RA grid points per knot interval, fraction of the limits planned with), tried in
+#: order until the samples hold the limits: limits are enforced at grid points only, and
+#: grids much denser than 20 per knot get badly conditioned
+ATTEMPTS = ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8))
+
+
+@dataclass(frozen=True)
+class TimedTrajectory:
+    """Samples of a timed trajectory, every ``dt`` seconds and at the end, from rest to rest.
+
+    ``path_index[k]`` is where sample ``k`` lies on the geometric path, as a fractional
+    waypoint index (0 at the first waypoint, ``len(waypoints) - 1`` at the last).
+    Arrays are read-only.
+    """
+
+    joint_names: tuple[str, ...]
+    times: np.ndarray  # (K,) s
+    positions: np.ndarray  # (K, n)
+    velocities: np.ndarray  # (K, n)
+    accelerations: np.ndarray  # (K, n)
+    path_index: np.ndarray  # (K,)
+
+    @property
+    def duration(self) -> float:
+        return float(self.times[-1])
+
+    def to_dict(self) -> dict:
+        """ROS ``trajectory_msgs/JointTrajectory`` shape: joint names and timed points."""
+        points = []
+        for t, q, v, a in zip(self.times, self.positions, self.velocities, self.accelerations):
+            sec = int(np.floor(t))
+            points.append({"positions": np.round(q, 9).tolist(), "velocities": np.round(v, 9).tolist(),
+                           "accelerations": np.round(a, 9).tolist(),
+                           "time_from_start": {"sec": sec, "nanosec": int(round((t - sec) * 1e9))}})
+        return {"joint_names": list(self.joint_names), "points": points}
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+def acceleration_limits(joint_names: Sequence[str], velocity: Sequence[float],
+                        declared: Mapping[str, float] | None = None) -> np.ndarray:
+    """Acceleration limit of each joint: ``declared[name]``, else ``velocity / ACCEL_RAMP_S``."""
+    declared = declared or {}
+    return np.array([float(declared.get(n, v / ACCEL_RAMP_S)) for n, v in zip(joint_names, velocity)])
+
+
+def _finite(limits, n: int, what: str) -> np.ndarray:
+    lim = np.asarray(limits, dtype=float).reshape(-1)
+    if lim.shape != (n,):
+        raise SmmpError(f"time parameterisation: {n} joints but {lim.size} {what} limits")
+    if np.any(lim <= 0) or np.any(np.isnan(lim)):
+        raise SmmpError(f"time parameterisation: {what} limits must be positive, got {lim.tolist()}")
+    return np.minimum(lim, UNLIMITED)
+
+
+def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float = DEFAULT_DT) -> TimedTrajectory:
+    """Time-optimal traversal of ``trajectory``'s waypoints within symmetric joint limits.
+
+    ``vel_limits`` and ``acc_limits`` hold one positive limit per joint, in the trajectory's
+    joint order (infinite ones are capped at ``UNLIMITED``). Raises :class:`SmmpError` when
+    TOPP-RA finds no parameterisation.
+    """
+    import toppra
+    import toppra.algorithm as algo
+    import toppra.constraint as constraint
+
+    W = np.asarray(trajectory.waypoints, dtype=float)
+    names = tuple(trajectory.joint_names)
+    if W.ndim != 2 or W.shape[1] != len(names) or len(W) < 2:
+        raise SmmpError(f"time parameterisation: need at least 2 waypoints of {len(names)} joints, got {W.shape}")
+    v = _finite(vel_limits, len(names), "velocity")
+    a = _finite(acc_limits, len(names), "acceleration")
+    if np.max(np.abs(W - W[0])) < 1e-12:  # nothing moves: no path to parameterise
+        z = np.zeros((1, len(names)))
+        return TimedTrajectory(names, _frozen([0.0]), _frozen(W[:1]), _frozen(z), _frozen(z), _frozen([0.0]))
+    logging.getLogger("toppra").setLevel(logging.ERROR)  # failures are raised below
+    knots = np.linspace(0.0, len(W) - 1.0, DENSIFY * (len(W) - 1) + 1)  # in waypoint units
+    path = toppra.SplineInterpolator(knots, interpolate_waypoints(W, knots), bc_type="clamped")
+    code = "not tried"
+    for per_knot, safety in ATTEMPTS:
+        cons = [constraint.JointVelocityConstraint(np.column_stack([-safety * v, safety * v])),
+                constraint.JointAccelerationConstraint(np.column_stack([-safety * a, safety * a]),
+                                                       discretization_scheme=constraint.DiscretizationType.Interpolation)]
+        grid = np.linspace(0.0, len(W) - 1.0, per_knot * (len(knots) - 1) + 1)
+        solver = algo.TOPPRA(cons, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
+        timed = solver.compute_trajectory(0.0, 0.0)
+        if timed is None:
+            code = solver.problem_data.return_code
+            continue
+        out = _sample(names, timed, dt, len(W))
+        # TOPP-RA enforces the limits at grid points; keep a timing that holds them between too
+        if np.all(np.abs(out.velocities) <= v * 1.001) and np.all(np.abs(out.accelerations) <= a * 1.001):
+            return out
+        code = "limits exceeded between grid points"
+    raise SmmpError(f"time parameterisation: TOPP-RA found no feasible timing ({code})")
+
+
+def _sample(names, timed, dt: float, n_waypoints: int) -> TimedTrajectory:
+    T = float(timed.duration)
+    ts = np.append(np.arange(0.0, T, dt), T) if T > 0 else np.array([0.0])
+    if len(ts) > 1 and ts[-1] - ts[-2] < 1e-9:
+        ts = ts[:-1]
+    s = timed._eval_params(ts)[0]  # path positions of the constant-acceleration segments
+    return TimedTrajectory(names, _frozen(ts), _frozen(timed(ts)), _frozen(timed(ts, 1)),
+                           _frozen(timed(ts, 2)), _frozen(np.clip(s, 0.0, n_waypoints - 1.0)))
+
+
+def interpolate_waypoints(W: np.ndarray, index) -> np.ndarray:
+    """Points of the piecewise-linear path through ``W`` at fractional waypoint ``index``
+    (the validator's interpolation between waypoints)."""
+    W = np.asarray(W, dtype=float)
+    index = np.clip(np.asarray(index, dtype=float), 0.0, len(W) - 1.0)
+    i = np.minimum(np.floor(index).astype(int), max(len(W) - 2, 0))
+    a = (index - i)[:, None]
+    return (1 - a) * W[i] + a * W[np.minimum(i + 1, len(W) - 1)]
+
+
+def action_limits(compiled, robot=None) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity, acceleration) limits of a compiled AKR's joints, in its joint order."""
+    vel = np.asarray(compiled.velocity, dtype=float)
+    return vel, acceleration_limits(compiled.joint_names, vel, getattr(robot, "acceleration", None))
