@@ -54,6 +54,8 @@ def replay(problem, result: dict, settings: PlanningSettings | None = None, wher
         world = initial_world(problem, tuple(float(v) for v in result["start"]))
     except (TypeError, ValueError, IndexError):
         raise SmmpError(f"{where}: start: expected [x, y, yaw], got {result.get('start')!r}") from None
+    if not isinstance(result.get("steps"), list):
+        raise SmmpError(f"{where}: steps: expected a list of step records")
     out = []
     for i, step in enumerate(result["steps"]):
         if not isinstance(step, dict) or "action" not in step:

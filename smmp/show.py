@@ -1,4 +1,4 @@
-"""Replay a plan result from above: a figure of the whole plan and an HTML animation.
+"""Replay a plan result from above: a figure of the whole plan (the 3D page: smmp.viewer3d).
 
 Frames are recomputed from the result file alone (joint names + waypoints per step) and
 the problem folder, so any method's result can be shown. The view is the floor plane:
@@ -125,42 +125,46 @@ def figure(problem, result: dict, out_base: Path, every: int = 4) -> list[Path]:
     ax.set_xlim(*arena.x)
     ax.set_ylim(*arena.y)
     ax.set_aspect("equal")
+    _start_and_goal_markers(ax, problem, result)
     status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
     ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
     ax.legend(fontsize=7, loc="best")
     return save_figure(fig, out_base)
 
 
-def html(problem, result: dict, path: Path) -> Path:
-    """A self-contained page replaying the plan from above (slider and play button)."""
-    fr = frames(problem, result)
-    data = {
-        "arena": [list(problem.scene.arena.x), list(problem.scene.arena.y)],
-        "static": [p.round(4).tolist() for _, p in static_polygons(problem)],
-        "frames": [{"a": f.action, "r": [p.round(4).tolist() for p in f.robot],
-                    "o": [p.round(4).tolist() for p in f.objects]} for f in fr],
-        "title": f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: "
-                 + ("success" if result["success"] else "failed: " + result["failure_reason"]),
-    }
-    path.write_text(_PAGE.replace("__DATA__", json.dumps(data)))
-    return path
+def _start_and_goal_markers(ax, problem, result: dict) -> None:
+    """Axes in metres; the start pose, each pick's grasp target and each place's goal state."""
+    from matplotlib.patches import Polygon
 
+    from smmp.replay import replay
 
-_PAGE = """<!doctype html><html><head><meta charset="utf-8"><title>smmp replay</title>
-<style>body{font-family:sans-serif;margin:1em}svg{border:1px solid #ccc;background:#fafafa}</style></head>
-<body><div id="t"></div><svg id="v" width="720" height="640"></svg><br>
-<button id="p">play</button> <input id="s" type="range" min="0" value="0" style="width:560px"> <span id="a"></span>
-<script>
-const D=__DATA__;const v=document.getElementById('v'),s=document.getElementById('s');
-document.getElementById('t').textContent=D.title;s.max=D.frames.length-1;
-const [X,Y]=D.arena,W=720,H=640,k=Math.min(W/(X[1]-X[0]),H/(Y[1]-Y[0]));
-const pt=p=>((p[0]-X[0])*k).toFixed(1)+','+(H-(p[1]-Y[0])*k).toFixed(1);
-const poly=(ps,st)=>'<polygon points="'+ps.map(pt).join(' ')+'" style="'+st+'"/>';
-const bg=D.static.map(p=>poly(p,'fill:#999')).join('');
-function draw(i){const f=D.frames[i];v.innerHTML=bg+f.o.map(p=>poly(p,'fill:#c96;fill-opacity:.5;stroke:#850'))
-.join('')+f.r.map(p=>poly(p,'fill:#48c;fill-opacity:.4;stroke:#124')).join('');
-document.getElementById('a').textContent=f.a+'  ('+(+i+1)+'/'+D.frames.length+')';}
-s.oninput=()=>draw(s.value);let timer=null;document.getElementById('p').onclick=()=>{if(timer){clearInterval(timer);timer=null;return;}
-timer=setInterval(()=>{s.value=(+s.value+1)%D.frames.length;draw(s.value);},80);};draw(0);
-</script></body></html>
-"""
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    x, y, yaw = (float(v) for v in result["start"])
+    ax.plot(x, y, "o", ms=8, mfc="white", mec="k", label="start", zorder=5)
+    ax.annotate("", (x + 0.5 * np.cos(yaw), y + 0.5 * np.sin(yaw)), (x, y), arrowprops={"arrowstyle": "->"})
+    labelled = set()
+    for step in replay(problem, result):
+        goal, spec = step.problem.goal, step.spec
+        if spec.verb == "pick-akr":
+            p = np.asarray(goal.pose)[:3, 3]
+            ax.plot(p[0], p[1], "x", color="tab:red", ms=8, mew=2, zorder=5,
+                    label=None if "grasp" in labelled else "grasp target")
+            labelled.add("grasp")
+            continue
+        g = problem.object(spec.object).goals[spec.param]
+        if g.kind == "pose":
+            ax.plot(g.pose[0, 3], g.pose[1, 3], "*", color="tab:green", ms=12, zorder=5,
+                    label=None if "goal" in labelled else "goal")
+        else:
+            world = step.world.copy()
+            world.object_joints[spec.object].update(g.joints)
+            obj = problem.object(spec.object)
+            poses = object_link_poses(problem, world, spec.object)
+            for link, lk in obj.tree.links.items():
+                for geom in lk.geometries:
+                    ax.add_patch(Polygon(footprint(geom.shape, poses[link] @ geom.origin), closed=True, fill=False,
+                                         ec="tab:green", ls="--", lw=1.2,
+                                         label=None if "goal" in labelled else "goal state"))
+                    labelled.add("goal")
+        labelled.add("goal")
