@@ -36,11 +36,13 @@ from smmp.motion import Trajectory
 ACCEL_RAMP_S = 1.0  # s from rest to the velocity limit, for joints without an acceleration limit
 UNLIMITED = 1e3  # stands in for an infinite limit (a joint without a URDF velocity)
 DEFAULT_DT = 0.01  # s between exported samples (100 Hz)
-DENSIFY = 4  # spline knots per waypoint segment: 1 passes 3.6 cm off the door plan's chords, 4 under 1 cm
-#: (TOPP-RA grid points per knot interval, fraction of the limits planned with), tried in
-#: order until the samples hold the limits: limits are enforced at grid points only, and
-#: grids much denser than 20 per knot get badly conditioned
-ATTEMPTS = ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8))
+DENSIFY = 4  # spline knots per waypoint segment: with 1, a spline bulged 3.6 cm off the door plan's chords; with 4, < 1 cm
+#: (spline end condition, TOPP-RA grid points per knot interval, fraction of the limits
+#: planned with), tried in order until TOPP-RA succeeds and the samples hold the limits
+#: (they are enforced at grid points only). "not-a-knot" follows the waypoints most closely
+#: and times them best; "clamped" (zero path tangent at the ends) is better conditioned
+#: where the former fails; grids much denser than 20 per knot get badly conditioned.
+ATTEMPTS = tuple((bc, n, f) for bc in ("not-a-knot", "clamped") for n, f in ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8)))
 
 
 @dataclass(frozen=True)
@@ -118,9 +120,10 @@ def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float 
         return TimedTrajectory(names, _frozen([0.0]), _frozen(W[:1]), _frozen(z), _frozen(z), _frozen([0.0]))
     logging.getLogger("toppra").setLevel(logging.ERROR)  # failures are raised below
     knots = np.linspace(0.0, len(W) - 1.0, DENSIFY * (len(W) - 1) + 1)  # in waypoint units
-    path = toppra.SplineInterpolator(knots, interpolate_waypoints(W, knots), bc_type="clamped")
+    points = interpolate_waypoints(W, knots)
     code = "not tried"
-    for per_knot, safety in ATTEMPTS:
+    for bc_type, per_knot, safety in ATTEMPTS:
+        path = toppra.SplineInterpolator(knots, points, bc_type=bc_type)
         cons = [constraint.JointVelocityConstraint(np.column_stack([-safety * v, safety * v])),
                 constraint.JointAccelerationConstraint(np.column_stack([-safety * a, safety * a]),
                                                        discretization_scheme=constraint.DiscretizationType.Interpolation)]

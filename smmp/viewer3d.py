@@ -46,6 +46,16 @@ class Segment:
     success: bool
 
 
+def _import_meshcat() -> None:
+    """Import meshcat once, quietly: its package imports its ZMQ server module, which warns
+    about a deprecated pyzmq API we never use."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import meshcat  # noqa: F401
+
+
 def _hex(colour: str) -> int:
     return int(colour.lstrip("#"), 16)
 
@@ -77,6 +87,7 @@ def _cylinder(radius: float, half: float) -> tuple[np.ndarray, np.ndarray]:
 
 def shape_geometry(shape):
     """The meshcat geometry of a coal shape, in the shape's own frame (z along axes)."""
+    _import_meshcat()
     import coal
     from meshcat import geometry as g
     from scipy.spatial import ConvexHull
@@ -141,6 +152,7 @@ class _Frame:
 
 def build_commands(problem, timed: list, segments: list[Segment]) -> list[dict]:
     """meshcat commands (lowered dicts) of the whole replay; ``timed``: (ReplayedStep, TimedTrajectory)."""
+    _import_meshcat()
     from meshcat import geometry as g
     from meshcat.animation import Animation
     from meshcat.commands import SetAnimation, SetObject, SetProperty, SetTransform
@@ -243,6 +255,7 @@ def _script_json(value) -> str:
 
 def page(commands: list[dict], segments: list[Segment], title: str) -> str:
     """The HTML page: meshcat's client inlined, the packed commands, our small overlay."""
+    _import_meshcat()
     import meshcat
     import umsgpack
 

@@ -18,3 +18,23 @@ def run_cli(*argv: str) -> tuple[int, str, str]:
     exe = Path(sys.executable).with_name("smmp")
     proc = subprocess.run([str(exe), *argv], capture_output=True, text=True, cwd=ROOT, timeout=600)
     return proc.returncode, proc.stdout, proc.stderr
+
+
+@pytest.fixture(scope="session")
+def planned():
+    """``planned(problem)``: path of a result file of ``smmp plan PROBLEM --seed 0``, planned
+    once per test session (the replay, export and browser tests share it)."""
+    import tempfile
+
+    folder = Path(tempfile.mkdtemp(prefix="smmp-planned-"))
+    cache: dict[str, Path] = {}
+
+    def get(problem: str) -> Path:
+        if problem not in cache:
+            out = folder / f"{problem}.json"
+            status, _, err = run_cli("plan", f"problems/{problem}", "--seed", "0", "--out", str(out))
+            assert status == 0, err
+            cache[problem] = out
+        return cache[problem]
+
+    return get

@@ -49,7 +49,7 @@ def test_show_command_writes_figure_and_page(tmp_path):
     assert status == 0, err
     for ext in ("png", "pdf", "html"):
         assert (tmp_path / f"r.{ext}").stat().st_size > 0
-    assert '"frames"' in (tmp_path / "r.html").read_text()
+    assert "MeshCat.Viewer" in (tmp_path / "r.html").read_text()
 
 
 def test_show_rejects_a_non_result_file(tmp_path):

@@ -1,0 +1,36 @@
+"""The 3D replay page: the planner's geometry, stable scene nodes, escaped text."""
+
+import json
+
+import numpy as np
+
+from smmp.problem import load_problem
+from smmp.replay import replay
+from smmp.viewer3d import Segment, _capsule, geometry_keys, page
+
+from .conftest import ROOT
+
+
+def test_every_action_draws_the_same_scene_nodes(planned):
+    problem = load_problem(ROOT / "problems" / "door_corridor")
+    steps = replay(problem, json.loads(planned("door_corridor").read_text()))
+    keys = [geometry_keys(s, set(problem.robot.tree.links)) for s in steps]
+    assert len(steps) == 2 and set(keys[0]) == set(keys[1])
+    assert all(len(k) == len(set(k)) for k in keys)
+    assert "objects/door/handle/0" in keys[0] and "obstacles/end_wall_left" in keys[1]
+    assert sum(k.startswith("robot/") for k in keys[1]) == 10  # base, 6 arm capsules, palm, 2 fingers
+
+
+def test_capsule_mesh_spans_its_segment_and_radius():
+    verts, faces = _capsule(0.05, 0.2)
+    assert np.isclose(verts[:, 2].max(), 0.25) and np.isclose(verts[:, 2].min(), -0.25)
+    assert np.isclose(np.linalg.norm(verts[:, :2], axis=1).max(), 0.05)
+    assert faces.max() < len(verts)
+
+
+def test_names_from_scene_files_cannot_end_the_script():
+    evil = "pick-akr(</script><script>alert(1)</script>, h)"
+    html = page([], [Segment(evil, 0.0, 1.0, True)], title="<b>x</b> </script>")
+    assert "</script><script>alert(1)" not in html
+    assert "<title>&lt;b&gt;x&lt;/b&gt; &lt;/script&gt;</title>" in html
+    assert html.count("</script>") == 2  # our two script elements only
