@@ -34,3 +34,26 @@ def test_names_from_scene_files_cannot_end_the_script():
     assert "</script><script>alert(1)" not in html
     assert "<title>&lt;b&gt;x&lt;/b&gt; &lt;/script&gt;</title>" in html
     assert html.count("</script>") == 2  # our two script elements only
+
+
+def test_show_plots_writes_joint_and_clearance_figures(planned, tmp_path):
+    from .conftest import run_cli
+
+    status, out, err = run_cli("show", str(planned("door_corridor")), "--out", str(tmp_path / "d"), "--plots")
+    assert status == 0, err
+    for name in ("d.png", "d.html", "d_joints.png", "d_joints.pdf", "d_clearance.png", "d_clearance.pdf"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_clearance_is_the_smallest_pair_distance():
+    from smmp.kinematics.collision import pair_distances
+    from smmp.showplots import clearance
+
+    problem = load_problem(ROOT / "problems" / "door_corridor")
+    from tests.test_show import hand_made_result
+
+    _, result = hand_made_result()
+    step = replay(problem, result)[0]
+    d, pairs = clearance(step.compiled, step.trajectory.waypoints)
+    ref = pair_distances(step.compiled, step.trajectory.waypoints[0]).distance.min()
+    assert np.isclose(d[0], ref) and len(pairs) == 2 and all(p[0] for p in pairs)
