@@ -41,6 +41,7 @@ def test_plan_writes_the_documented_result_fields(door_results):
         assert {"action", "verb", "object", "param", "success", "failure", "timings", "trajectory"} <= set(step)
         traj = step["trajectory"]
         assert traj is None or len(traj["joint_names"]) == len(traj["waypoints"][0])
+        assert not step["success"] or step["duration_s"] > 0  # timed within the joint limits
     assert status == (0 if result["success"] else 1)
     assert "door_corridor [akr] seed 3" in stdout
 

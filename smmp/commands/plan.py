@@ -62,11 +62,22 @@ def run(args) -> int:
     if args.out:
         out = Path(args.out)
         out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(result.to_dict(), indent=1))
+        out.write_text(json.dumps(timed_result(planner.problem, result.to_dict()), indent=1))
         print(f"result written to {out}")
     else:
         print("no result file written (give --out FILE to keep the trajectories)")
     return 0 if result.success else 1
+
+
+def timed_result(problem, doc: dict) -> dict:
+    """The result with each successful action's ``duration_s`` (TOPP-RA within the joint
+    limits, docs/visualisation.md). Timed after planning: not part of the planning time."""
+    from smmp.export import timed_steps, with_durations
+
+    try:
+        return with_durations(doc, timed_steps(problem, doc))
+    except SmmpError as exc:
+        return {**doc, "timing_error": str(exc)}
 
 
 def print_summary(result) -> None:
