@@ -86,10 +86,17 @@ class Component:
     params: tuple[Param, ...] = ()
     summary: str = ""
     plugin: str = ""  # filled in by the registry: which plugin provided it
+    #: Why the component cannot be created here and how to fix it (e.g. the install command);
+    #: "" when it is available. An unavailable component is listed but :meth:`create` refuses.
+    unavailable: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"component {self.name!r}: kind must be one of {KINDS}")
+
+    @property
+    def available(self) -> bool:
+        return not self.unavailable
 
     def defaults(self) -> dict[str, Any]:
         return {p.name: p.default for p in self.params}
@@ -108,7 +115,10 @@ class Component:
         return out
 
     def create(self, params: Mapping[str, Any] | None = None, where: str = "parameters") -> Any:
-        return self.factory(**self.resolve(params or {}, where))
+        resolved = self.resolve(params or {}, where)
+        if self.unavailable:
+            raise SmmpError(f"{where}: {self.kind} {self.name!r} is not available: {self.unavailable}")
+        return self.factory(**resolved)
 
 
 @dataclass(frozen=True)

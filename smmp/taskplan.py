@@ -26,6 +26,17 @@ Action = tuple[str, tuple[str, ...]]
 
 
 @dataclass(frozen=True)
+class SearchStage:
+    """One stage of a multi-stage search (e.g. SIW+ then BFS(f)), as the engine reported it."""
+
+    name: str
+    solved: bool
+    search_time: float | None = None
+    expanded: int | None = None
+    generated: int | None = None
+
+
+@dataclass(frozen=True)
 class TaskPlanResult:
     """The outcome of one task-planning call.
 
@@ -33,6 +44,8 @@ class TaskPlanResult:
     (``None`` where it reports nothing); ``total_time`` is the wall time of the whole call
     (parsing, grounding, translation, search, validation). ``valid`` is the verdict of a plan
     validator on the returned plan (``None`` when there is no plan or no validation ran).
+    ``stages`` holds per-stage statistics of engines that search in stages, in the order they
+    ran (empty otherwise); ``search_time``, ``expanded`` and ``generated`` are then their sums.
     """
 
     status: str
@@ -46,6 +59,7 @@ class TaskPlanResult:
     valid: bool | None = None
     message: str = ""
     notes: tuple[str, ...] = ()
+    stages: tuple[SearchStage, ...] = ()
     log: str = field(default="", repr=False)
 
     def __post_init__(self) -> None:
@@ -53,6 +67,9 @@ class TaskPlanResult:
             raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
         object.__setattr__(self, "actions", tuple((str(n), tuple(map(str, p))) for n, p in self.actions))
         object.__setattr__(self, "notes", tuple(self.notes))
+        object.__setattr__(self, "stages", tuple(self.stages))
+        if not all(isinstance(st, SearchStage) for st in self.stages):
+            raise ValueError("stages must be SearchStage values")
 
     @property
     def solved(self) -> bool:
@@ -63,6 +80,11 @@ class TaskPlanResult:
         """Number of actions in the plan (0 when there is none)."""
         return len(self.actions)
 
+    @property
+    def solved_by(self) -> str:
+        """Name of the stage that found the plan ("" when there are no stages or no plan)."""
+        return next((st.name for st in self.stages if st.solved), "") if self.solved else ""
+
     def plan_lines(self) -> list[str]:
         """The plan as ``name(arg, ...)`` lines."""
         return [f"{name}({', '.join(params)})" for name, params in self.actions]
@@ -71,6 +93,8 @@ class TaskPlanResult:
         out = dataclasses.asdict(self)
         out["actions"] = [{"name": n, "params": list(p)} for n, p in self.actions]
         out["notes"] = list(self.notes)
+        out["stages"] = [dataclasses.asdict(st) for st in self.stages]
+        out["solved_by"] = self.solved_by
         out["plan_length"] = self.plan_length
         if not with_log:
             out.pop("log")
@@ -81,6 +105,7 @@ class TaskPlanResult:
         kw = {f.name: data[f.name] for f in dataclasses.fields(cls) if f.name in data}
         kw["actions"] = tuple((a["name"], tuple(a["params"])) for a in data.get("actions", ()))
         kw["notes"] = tuple(data.get("notes", ()))
+        kw["stages"] = tuple(SearchStage(**st) for st in data.get("stages", ()))
         return cls(**kw)
 
 

@@ -61,6 +61,33 @@ def _needs_up_grounding(problem, grounding: str) -> bool:
     return kind.has_disjunctive_conditions() or kind.has_equalities()
 
 
+def ground_if_needed(problem, grounding: str, engine_name: str, notes: list[str]):
+    """``(problem to hand to the engine, map back to the original's actions or None)``.
+
+    Grounds in UP when :data:`GROUNDING` mode ``grounding`` asks for it, noting so in ``notes``.
+    """
+    from unified_planning.engines import CompilationKind
+    from unified_planning.shortcuts import Compiler
+
+    if not _needs_up_grounding(problem, grounding):
+        return problem, None
+    with Compiler(name="up_grounder") as grounder:
+        grounded = grounder.compile(problem, CompilationKind.GROUNDING)
+    notes.append(f"grounded with the UP grounder ({len(grounded.problem.actions)} ground actions) "
+                 f"before {engine_name}")
+    return grounded.problem, grounded.map_back_action_instance
+
+
+def validate_plan(problem, plan) -> tuple[bool, str]:
+    """``(valid, message)``: UP's sequential plan validator on ``plan`` for ``problem``."""
+    from unified_planning.shortcuts import PlanValidator
+
+    with PlanValidator(name="sequential_plan_validator") as validator:
+        check = validator.validate(problem, plan)
+    valid = check.status.name == "VALID"
+    return valid, "" if valid else f"plan rejected by the validator: {check.reason or check.status.name}"
+
+
 def _status(up_status) -> str:
     from unified_planning.engines import PlanGenerationResultStatus as S
 
@@ -76,21 +103,14 @@ def _status(up_status) -> str:
 def solve_here(spec: EngineSpec, domain_path: str, problem_path: str, timeout: float) -> TaskPlanResult:
     """Plan in this process. Raises :class:`SmmpError` for malformed PDDL."""
     global _current_engine
-    from unified_planning.engines import CompilationKind
-    from unified_planning.shortcuts import Compiler, OneshotPlanner, PlanValidator, get_environment
+    from unified_planning.shortcuts import OneshotPlanner, get_environment
 
     get_environment().credits_stream = None
     start = time.perf_counter()
     problem, notes = read_problem(domain_path, problem_path)
     engine_name = spec.up_name
 
-    target, back = problem, None
-    if _needs_up_grounding(problem, spec.grounding):
-        with Compiler(name="up_grounder") as grounder:
-            grounded = grounder.compile(problem, CompilationKind.GROUNDING)
-        target, back = grounded.problem, grounded.map_back_action_instance
-        notes.append(f"grounded with the UP grounder ({len(target.actions)} ground actions) "
-                     f"before {engine_name}")
+    target, back = ground_if_needed(problem, spec.grounding, engine_name, notes)
 
     remaining = timeout - (time.perf_counter() - start)
     if remaining <= 0:
@@ -118,11 +138,7 @@ def solve_here(spec: EngineSpec, domain_path: str, problem_path: str, timeout: f
             plan = plan.replace_action_instances(back)
         actions = tuple((a.action.name, tuple(str(p) for p in a.actual_parameters)) for a in plan.actions)
         if spec.validate:
-            with PlanValidator(name="sequential_plan_validator") as validator:
-                check = validator.validate(problem, plan)
-            valid = check.status.name == "VALID"
-            if not valid:
-                message = f"plan rejected by the validator: {check.reason or check.status.name}"
+            valid, message = validate_plan(problem, plan)
     elif status == UNSOLVABLE:
         message = ("no plan exists (proven)" if res.status.name == "UNSOLVABLE_PROVEN"
                    else "no plan found (the engine is incomplete; not proven unsolvable)")

@@ -19,6 +19,14 @@ _COMMON = (
 )
 
 
+def lapkt_missing() -> str:
+    """"" when LAPKT and its front end can be imported, else which modules are missing and how to install them."""
+    from smmp_taskplan.lapkt_search import INSTALL, MODULES
+
+    missing = [m for m in MODULES if importlib.util.find_spec(m) is None]
+    return f"needs the Python package(s) {', '.join(missing)}: {INSTALL}" if missing else ""
+
+
 def enhsp_available() -> bool:
     """ENHSP needs the up-enhsp package and a Java (17+) runtime."""
     return importlib.util.find_spec("up_enhsp") is not None and shutil.which("java") is not None
@@ -37,6 +45,21 @@ def smmp_task_planners() -> list:
                   "Fast Downward search string, e.g. 'lazy_greedy([ff()], preferred=[ff()])'; overrides alias"),
         ) + _COMMON,
     )]
+    from smmp_taskplan.lapkt_search import BFWS_VARIANTS, SEARCHES
+
+    out.append(Component(
+        kind="task_planner", name="siw-bfsf", factory=planners.lapkt,
+        summary="LAPKT (Python API): the paper's SIW+ then BFS(f); also BFWS, BFS(f), SIW, SIW+",
+        params=(
+            Param("search", "str", "siw-bfsf",
+                  "siw-bfsf: SIW+, then BFS(f) if SIW+ fails; bfws; bfsf: BFS(f) alone; siw; siw+",
+                  choices=tuple(SEARCHES)),
+            Param("bfws", "str", "BFWS-f5", "BFWS variant when search = bfws", choices=BFWS_VARIANTS),
+            Param("iw_bound", "int", None, "width bound of SIW/SIW+ (default: LAPKT's, 1 for siw-bfsf, 2 for siw)"),
+            Param("max_novelty", "int", None, "novelty bound of BFS(f)/BFWS (default: LAPKT's, 2)"),
+        ) + _COMMON,
+        unavailable=lapkt_missing(),
+    ))
     if enhsp_available():
         out.append(Component(
             kind="task_planner", name="enhsp", factory=planners.enhsp,

@@ -43,3 +43,24 @@ def parse_enhsp_log(log: str) -> dict:
     out = _parse(_ENHSP, log)
     out["generated"] = None
     return out
+
+
+_LAPKT = {
+    "generated": (re.compile(r"Nodes generated during search: (\d+)"), int),
+    "expanded": (re.compile(r"Nodes expanded during search: (\d+)"), int),
+    "search_time": (re.compile(r"^Total time: ([\d.eE+-]+)", re.MULTILINE), float),
+    "plan_cost": (re.compile(r"Plan found with cost: ([\d.eE+-]+)"), float),
+}
+_LAPKT_STAGE = re.compile(r"^Stage #\d+: .*$", re.MULTILINE)
+
+
+def parse_lapkt_log(log: str) -> list[dict]:
+    """Statistics LAPKT's planners print, one dict per search stage, in the order they ran.
+
+    A log with ``Stage #k:`` headers (SIW+ then BFS(f)) gives one dict per stage, otherwise
+    the whole log is one stage. Each dict holds ``generated``, ``expanded``, ``search_time``
+    (s) and ``plan_cost`` (``None`` when that stage found no plan).
+    """
+    heads = [m.start() for m in _LAPKT_STAGE.finditer(log)]
+    bounds = zip(heads, heads[1:] + [len(log)]) if heads else [(0, len(log))]
+    return [_parse(_LAPKT, log[a:b]) for a, b in bounds]

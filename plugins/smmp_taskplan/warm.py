@@ -10,7 +10,7 @@ from unified_planning.shortcuts import OneshotPlanner, PlanValidator, get_enviro
 import smmp_taskplan.engine  # noqa: F401
 
 get_environment().credits_stream = None
-for _module in ("up_fast_downward", "up_enhsp"):
+for _module in ("up_fast_downward", "up_enhsp", "lapkt.planner", "lapkt.pddl.tarski"):
     try:
         importlib.import_module(_module)
     except ImportError:  # optional engine

@@ -22,6 +22,7 @@ def listing() -> dict:
         for comp in sorted(reg.components[kind].values(), key=lambda c: c.name):
             comps.append({
                 "kind": kind, "name": comp.name, "plugin": comp.plugin, "summary": comp.summary,
+                "available": comp.available, "unavailable": comp.unavailable,
                 "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help}
                            for p in comp.params],
             })
@@ -44,6 +45,8 @@ def run(args) -> int:
         return 0
     for comp in data["components"]:
         print(f"{comp['kind']:<15} {comp['name']:<20} [{comp['plugin']}]  {comp['summary']}")
+        if not comp["available"]:
+            print(f"{'':<17}UNAVAILABLE: {comp['unavailable']}")
         for p in comp["params"]:
             print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}")
     for m in data["methods"]:

@@ -84,6 +84,10 @@ def format_result(res: TaskPlanResult, with_log: bool = False) -> str:
     lines.append(f"plan length: {res.plan_length}  search time: {num(res.search_time, '.4f')} s  "
                  f"expanded: {num(res.expanded, 'd')}  generated: {num(res.generated, 'd')}  "
                  f"total time: {res.total_time:.2f} s")
+    for st in res.stages:
+        lines.append(f"stage {st.name}: {'solved' if st.solved else 'no plan'}  "
+                     f"search time: {num(st.search_time, '.4f')} s  expanded: {num(st.expanded, 'd')}  "
+                     f"generated: {num(st.generated, 'd')}")
     lines += [f"note: {n}" for n in res.notes]
     if with_log and res.log:
         lines += ["--- engine log ---", res.log.rstrip()]

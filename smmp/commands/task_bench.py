@@ -8,6 +8,7 @@ search time and the median number of generated nodes against m for both domains.
 
 from __future__ import annotations
 
+import collections
 import csv
 import statistics
 import sys
@@ -22,7 +23,7 @@ from smmp.rearrangement import DOMAINS, MAX_OBJECTS, MIN_OBJECTS, domain_file, g
 from smmp.taskplan import create_task_planner
 
 COLUMNS = ("planner", "domain", "m", "instance", "seed", "solved", "status", "valid", "plan_length",
-           "search_time", "total_time", "expanded", "generated")
+           "search_time", "total_time", "expanded", "generated", "solved_by")
 CSV_NAME = "task_bench.csv"
 PLOT_NAME = "task_bench"
 TABLE_SIZES = (2, 4, 8, 12, 16)
@@ -152,7 +153,7 @@ def _drain(pending, writer, f, lock, planner_name, total, finished, start, log) 
         (d, inst, _), res = fut.result()
         row = (planner_name, d, inst.m, inst.index, inst.seed, int(res.solved), res.status,
                "" if res.valid is None else int(res.valid), res.plan_length if res.solved else "",
-               res.search_time, round(res.total_time, 4), res.expanded, res.generated)
+               res.search_time, round(res.total_time, 4), res.expanded, res.generated, res.solved_by)
         with lock:
             writer.writerow([_fmt(v) for v in row])
             f.flush()
@@ -171,7 +172,9 @@ def _num(v):
 
 
 def summarize(rows: list[dict], planner_name: str | None = None) -> dict:
-    """{(domain, m): {"n", "solved", "time", "total_time", "generated", "expanded", "length"}} with medians."""
+    """{(domain, m): {"n", "solved", "timeouts", "solved_by", "time", "total_time", "generated", "expanded",
+    "length"}}: counts, and medians over the solved instances. ``solved_by`` counts the search stage that
+    found each plan (empty for single-stage planners)."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         if planner_name is None or r["planner"] == planner_name:
@@ -183,18 +186,25 @@ def summarize(rows: list[dict], planner_name: str | None = None) -> dict:
         def med(col):
             vals = [_num(r[col]) for r in ok if _num(r[col]) is not None]
             return statistics.median(vals) if vals else None
+        by = collections.Counter(r["solved_by"] for r in ok if r.get("solved_by"))
         out[key] = {"n": len(rs), "solved": len(ok), "time": med("search_time"), "total_time": med("total_time"),
-                    "generated": med("generated"), "expanded": med("expanded"), "length": med("plan_length")}
+                    "generated": med("generated"), "expanded": med("expanded"), "length": med("plan_length"),
+                    "timeouts": sum(r["status"] == "timeout" for r in rs), "solved_by": dict(by)}
     return out
 
 
-def depth_reduction(rows: list[dict], m: int, planner_name: str | None = None) -> float | None:
-    """Mean over instances of 1 - len(AKR plan) / len(separated plan) at size m (paired by instance)."""
+def _ratios(rows: list[dict], m: int, planner_name: str | None) -> list[float]:
     lengths: dict[tuple, dict] = {}
     for r in rows:
         if int(r["m"]) == m and r["solved"] == "1" and (planner_name is None or r["planner"] == planner_name):
             lengths.setdefault((r["instance"], r["seed"]), {})[r["domain"]] = float(r["plan_length"])
-    ratios = [1 - v["akr"] / v["separated"] for v in lengths.values() if "akr" in v and v.get("separated")]
+    return [1 - v["akr"] / v["separated"] for v in lengths.values() if "akr" in v and v.get("separated")]
+
+
+def depth_reduction(rows: list[dict], m: int, planner_name: str | None = None) -> float | None:
+    """Mean over instances of 1 - len(AKR plan) / len(separated plan) at size m (paired by instance;
+    instances not solved in both domains are left out, see :func:`table`)."""
+    ratios = _ratios(rows, m, planner_name)
     return statistics.mean(ratios) if ratios else None
 
 
@@ -202,9 +212,9 @@ def table(rows: list[dict], planner_name: str | None = None, sizes=TABLE_SIZES) 
     s = summarize(rows, planner_name)
     present = sorted({m for (_, m) in s})
     show = sorted({m for m in sizes if m in present} | ({max(present)} if present else set()))
-    head = ("| m | domain | solved | median search time (s) | median total time (s) | median generated "
-            "| median expanded | median plan length |")
-    lines = [head, "|" + "---|" * 8]
+    head = ("| m | domain | solved | timeouts | median search time (s) | median total time (s) | median generated "
+            "| median expanded | median plan length | solved by |")
+    lines = [head, "|" + "---|" * 10]
 
     def f(v, spec):
         return "n/a" if v is None else format(v, spec)
@@ -212,17 +222,19 @@ def table(rows: list[dict], planner_name: str | None = None, sizes=TABLE_SIZES) 
         for d in DOMAINS:
             if (d, m) in s:
                 e = s[(d, m)]
-                lines.append(f"| {m} | {d} | {e['solved']}/{e['n']} | {f(e['time'], '.4f')} | "
+                by = ", ".join(f"{k} {v}" for k, v in sorted(e["solved_by"].items())) or "-"
+                lines.append(f"| {m} | {d} | {e['solved']}/{e['n']} | {e['timeouts']} | {f(e['time'], '.4f')} | "
                              f"{f(e['total_time'], '.2f')} | {f(e['generated'], '.0f')} | "
-                             f"{f(e['expanded'], '.0f')} | {f(e['length'], '.0f')} |")
+                             f"{f(e['expanded'], '.0f')} | {f(e['length'], '.0f')} | {by} |")
     if present:
         top = max(present)
         red = depth_reduction(rows, top, planner_name)
         a, b = s.get(("akr", top)), s.get(("separated", top))
         lines.append("")
         if red is not None:
+            pairs = len(_ratios(rows, top, planner_name))
             lines.append(f"plan length (search depth) reduction at m={top}: {100 * red:.1f}% "
-                         "(mean over instances of 1 - AKR/separated)")
+                         f"(mean over the {pairs} instances solved in both domains of 1 - AKR/separated)")
         if a and b and a["generated"] and b["generated"]:
             lines.append(f"median generated nodes at m={top}: AKR {a['generated']:.0f} vs separated "
                          f"{b['generated']:.0f} (AKR = {a['generated'] / b['generated']:.3f} x separated)")
