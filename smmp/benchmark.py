@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import statistics
 import sys
 import time
@@ -20,8 +21,12 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from smmp.errors import SmmpError
+from smmp.outputs import write_atomic
 
 TRIALS_FILE = "trials.jsonl"
+TORN_SUFFIX = ".torn"  # lines of trials.jsonl that were cut short, moved aside
+SUMMARY_FIELDS = ["problem", "method", "trials", "successes", "success_rate", "time_median_s", "time_p90_s",
+                  "base_effort_median_m", "arm_effort_median_rad", "failures"]
 
 
 @dataclass(frozen=True)
@@ -29,37 +34,86 @@ class Trial:
     problem: str  # folder path
     stack_name: str
     seed: int
+    name: str = ""  # the problem's name (scene.toml ``name``); default: the folder's name
 
     @property
     def key(self) -> tuple[str, str, int]:
-        return (Path(self.problem).name, self.stack_name, self.seed)
+        return (self.name or Path(self.problem).name, self.stack_name, self.seed)
 
 
-def finished_keys(out_dir: Path) -> set[tuple[str, str, int]]:
+def row_key(row) -> tuple[str, str, int] | None:
+    """(problem, method, seed) of a trials.jsonl row; None when it is not a trial row."""
+    if not isinstance(row, dict):
+        return None
+    problem, method, seed = row.get("problem"), row.get("method"), row.get("seed")
+    if not isinstance(problem, str) or not isinstance(method, str) or isinstance(seed, bool) \
+            or not isinstance(seed, int):
+        return None
+    return (problem, method, seed)
+
+
+def _parse_lines(data: bytes) -> tuple[list[bytes], list[bytes]]:
+    """(whole trial lines, torn or unreadable lines) of trials.jsonl's bytes; a last line
+    without its newline is torn even when it happens to parse."""
+    lines = data.split(b"\n")
+    tail = lines.pop()  # b"" when the file ends with a newline
+    good, bad = [], [tail] if tail.strip() else []
+    for line in lines:
+        if not line.strip():
+            continue
+        try:
+            ok = row_key(json.loads(line)) is not None
+        except (ValueError, UnicodeDecodeError):
+            ok = False
+        (good if ok else bad).append(line)
+    return good, bad
+
+
+def _torn_trial(line: bytes) -> str:
+    """Which trial a torn line was, when its start says so."""
+    text = line.decode("utf-8", "replace")
+    found = [re.search(rf'"{k}": ("[^"]*"|\d+)', text) for k in ("problem", "method", "seed")]
+    if all(found):
+        problem, method, seed = (m.group(1).strip('"') for m in found)
+        return f"{problem} {method} seed {seed}"
+    return "its trial"
+
+
+def repair_trials(out_dir: Path) -> str:
+    """Make ``trials.jsonl`` whole: torn or unreadable lines (a crash mid-write) are moved to
+    ``trials.jsonl.torn`` and the file rewritten atomically without them, so their trials
+    run again. Returns the one line to say ("" when nothing was wrong)."""
     path = out_dir / TRIALS_FILE
-    keys = set()
-    if path.exists():
-        for line in path.read_text().splitlines():
-            if not line.strip():
-                continue
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:
-                continue  # a line cut short by an interruption: that trial runs again
-            keys.add((row["problem"], row["method"], int(row["seed"])))
-    return keys
+    if not path.exists():
+        return ""
+    good, bad = _parse_lines(path.read_bytes())
+    if not bad:
+        return ""
+    torn = path.with_name(path.name + TORN_SUFFIX)
+    with open(torn, "ab") as fh:
+        fh.write(b"".join(line + b"\n" for line in bad))
+        fh.flush()
+        os.fsync(fh.fileno())
+    write_atomic(path, b"".join(line + b"\n" for line in good))
+    which = ", ".join(_torn_trial(line) for line in bad[:3]) + (", ..." if len(bad) > 3 else "")
+    return (f"repaired {path}: {len(bad)} torn line(s) moved to {torn}; {which} will run again "
+            f"({len(good)} trials kept)")
 
 
 def load_rows(out_dir: Path) -> list[dict]:
+    """The trial rows of ``trials.jsonl``, one per (problem, method, seed) (the last written
+    wins); torn lines are skipped (:func:`repair_trials` moves them aside)."""
     path = out_dir / TRIALS_FILE
-    rows = []
+    rows: dict[tuple[str, str, int], dict] = {}
     if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                continue
-    return rows
+        for line in _parse_lines(path.read_bytes())[0]:
+            row = json.loads(line)
+            rows[row_key(row)] = row
+    return list(rows.values())
+
+
+def finished_keys(out_dir: Path) -> set[tuple[str, str, int]]:
+    return {row_key(r) for r in load_rows(out_dir)}
 
 
 def summary_row(result: dict) -> dict:
@@ -72,7 +126,7 @@ def summary_row(result: dict) -> dict:
 
 def failed_trial(trial: Trial, reason: str, kind: str = "error") -> dict:
     """The result of a trial that ended before a plan result existed (bad input, crash)."""
-    return {"problem": Path(trial.problem).name, "method": trial.stack_name, "seed": trial.seed, "start": None,
+    return {"problem": trial.key[0], "method": trial.stack_name, "seed": trial.seed, "start": None,
             "success": False, "failure": kind, "failure_kind": kind, "failure_reason": reason,
             "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
 
@@ -99,24 +153,36 @@ def run_trial(trial: Trial, stack_spec: dict, time_budget: float | None) -> dict
 def _store(out_dir: Path, result: dict) -> dict:
     row = summary_row(result)
     detail = out_dir / "results" / row["problem"] / row["method"] / f"seed-{row['seed']}.json"
-    detail.parent.mkdir(parents=True, exist_ok=True)
-    detail.write_text(json.dumps(result))
-    with open(out_dir / TRIALS_FILE, "a") as fh:
-        fh.write(json.dumps(row) + "\n")
-        fh.flush()
-        os.fsync(fh.fileno())
+    write_atomic(detail, json.dumps(result))
+    append_row(out_dir / TRIALS_FILE, row)
     return row
+
+
+def append_row(path: Path, row: dict) -> None:
+    """One whole line per trial: a single ``write`` in append mode, then fsync."""
+    line = (json.dumps(row) + "\n").encode("utf-8")
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        written = os.write(fd, line)
+        if written != len(line):  # pragma: no cover - a full disk; the next run repairs the line
+            raise OSError(f"{path}: short write ({written} of {len(line)} bytes)")
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Path, jobs: int = 1,
                   time_budget: float | None = None, progress: Callable[[str], None] | None = None) -> list[dict]:
     """Run the trials not yet in ``out_dir``; returns the rows of the newly finished ones."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    say = progress or (lambda m: None)
+    repaired = repair_trials(out_dir)
+    if repaired:
+        say(repaired)
     done = finished_keys(out_dir)
     todo = [t for t in trials if t.key not in done]
     total = len(todo)
     rows: list[dict] = []
-    say = progress or (lambda m: None)
     if len(done):
         say(f"resuming: {len(done)} trials already in {out_dir / TRIALS_FILE}, {total} to run")
     t0 = time.perf_counter()

@@ -5,6 +5,9 @@ backend, an initialiser or a refiner). Plugins describe each with a :class:`Comp
 its kind, its name, the parameters it accepts (type and default) and a factory. The core
 validates parameters against these declarations before calling the factory, so every
 component gets checked, typed values and a stack file can be rejected with a precise line.
+A declaration may also bound its values (``min``/``max``, each inclusive unless
+``min_open``/``max_open``), require lists of given lengths (``lengths``) and allow
+non-finite floats (``finite=False``; by default NaN and infinities are refused).
 
 A *method* is a named stack: one choice (name + parameters) per kind, e.g. ``akr``.
 """
@@ -12,6 +15,7 @@ A *method* is a named stack: one choice (name + parameters) per kind, e.g. ``akr
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
@@ -26,29 +30,85 @@ PARAM_TYPES = ("bool", "int", "float", "str", "list[float]", "list[str]")
 
 @dataclass(frozen=True)
 class Param:
-    """One declared parameter of a component."""
+    """One declared parameter of a component: its type, default and allowed values.
+
+    ``min``/``max`` bound ints, floats and every item of a ``list[float]`` (inclusive;
+    ``min_open``/``max_open`` exclude the bound); ``lengths`` lists the allowed lengths of
+    a list; ``choices`` the allowed values of a ``str`` (or of every item of a
+    ``list[str]``); floats must be finite unless ``finite`` is False.
+    """
 
     name: str
     type: str
     default: Any
     help: str = ""
     choices: tuple | None = None
+    min: float | None = None
+    max: float | None = None
+    min_open: bool = False
+    max_open: bool = False
+    lengths: tuple[int, ...] | None = None
+    finite: bool = True
 
     def __post_init__(self) -> None:
         if self.type not in PARAM_TYPES:
             raise ValueError(f"parameter {self.name!r}: type must be one of {PARAM_TYPES}")
+        if (self.min is not None or self.max is not None) and self.type not in ("int", "float", "list[float]"):
+            raise ValueError(f"parameter {self.name!r}: bounds need a numeric type, not {self.type}")
+        if self.lengths is not None and not self.type.startswith("list["):
+            raise ValueError(f"parameter {self.name!r}: lengths need a list type, not {self.type}")
         if self.default is not None:
             object.__setattr__(self, "default", self.check(self.default, f"default of {self.name}"))
 
+    def range_text(self) -> str:
+        """The allowed values in words, e.g. ``an int in [3, 2000]``, ``a finite float > 0``."""
+        what = {"int": "an int", "float": "a finite float" if self.finite else "a float", "bool": "a bool",
+                "str": "a str", "list[float]": "a list of finite floats" if self.finite else "a list of floats",
+                "list[str]": "a list of str"}[self.type]
+        if self.lengths is not None:
+            what += " of length " + " or ".join(map(str, self.lengths))
+        if self.min is not None and self.max is not None:
+            what += (f" {'with items ' if self.type.startswith('list') else ''}in "
+                     f"{'(' if self.min_open else '['}{_num(self.min)}, {_num(self.max)}{')' if self.max_open else ']'}")
+        elif self.min is not None:
+            what += f"{' with items' if self.type.startswith('list') else ''} {'>' if self.min_open else '>='} {_num(self.min)}"
+        elif self.max is not None:
+            what += f"{' with items' if self.type.startswith('list') else ''} {'<' if self.max_open else '<='} {_num(self.max)}"
+        if self.choices is not None:
+            what += ", one of: " + ", ".join(map(str, self.choices))
+        return what
+
     def check(self, value: Any, where: str) -> Any:
-        """Return ``value`` coerced to this parameter's type, or raise :class:`SmmpError`."""
+        """Return ``value`` coerced to this parameter's type, or raise :class:`SmmpError`
+        (one line: ``where``, the value and the allowed range)."""
         ok, out = _coerce(self.type, value)
         if not ok:
-            raise SmmpError(f"{where}: expected {self.type}, got {type(value).__name__} {value!r}")
-        if self.choices is not None and out not in self.choices:
-            allowed = ", ".join(map(str, self.choices))
-            raise SmmpError(f"{where}: {out!r} is not one of: {allowed}")
+            raise SmmpError(f"{where}: expected {self.type}, got {type(value).__name__} {_short(value)}")
+        items = out if isinstance(out, tuple) else (out,)
+        if self.lengths is not None and len(out) not in self.lengths:
+            raise SmmpError(f"{where}: {len(out)} values given; allowed: {self.range_text()}")
+        for v in items:
+            if self.choices is not None and v not in self.choices:
+                allowed = ", ".join(map(str, self.choices))
+                raise SmmpError(f"{where}: {v!r} is not one of: {allowed}")
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                continue
+            if self.finite and not math.isfinite(v):
+                raise SmmpError(f"{where}: {v!r} is not a finite number; allowed: {self.range_text()}")
+            low = self.min is not None and (v <= self.min if self.min_open else v < self.min)
+            high = self.max is not None and (v >= self.max if self.max_open else v > self.max)
+            if low or high or v != v:
+                raise SmmpError(f"{where}: {v!r} is out of range; allowed: {self.range_text()}")
         return out
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else f"{x:g}"
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _coerce(kind: str, value: Any) -> tuple[bool, Any]:

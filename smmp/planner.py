@@ -13,6 +13,7 @@ all plan through this class.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -118,6 +119,33 @@ class Planner:
         """The seeded start base pose of trial ``seed`` (the same for every stack)."""
         return sample_start(self.problem, np.random.default_rng(seed))
 
+    def check_start(self, start, where: str = "start") -> tuple[float, float, float]:
+        """``start`` as (x, y, yaw) if it is three finite numbers, inside the arena, with the
+        robot (arm at home) touching nothing; else one :class:`SmmpError` line saying why
+        (naming what the robot would collide with)."""
+        try:
+            pose = tuple(float(v) for v in start)
+        except (TypeError, ValueError):
+            pose = ()
+        if len(pose) != 3 or not all(math.isfinite(v) for v in pose):
+            raise SmmpError(f"{where}: expected three finite numbers X,Y,YAW, got {start!r}")
+        arena = self.problem.scene.arena
+        if not arena.contains(pose[0], pose[1]):
+            raise SmmpError(f"{where}: ({pose[0]:g}, {pose[1]:g}) is outside the arena of {self.problem.scene_file} "
+                            f"(x in [{arena.x[0]:g}, {arena.x[1]:g}], y in [{arena.y[0]:g}, {arena.y[1]:g}])")
+        from smmp.kinematics.akr import build_robot_akr
+        from smmp.world import base_pose_values, static_geometry
+
+        world = initial_world(self.problem, pose)
+        akr = build_robot_akr(self.problem.robot, static=static_geometry(self.problem, world))
+        pairs = akr.compiled.colliding_pairs(akr.named_q(world.with_robot(base_pose_values(pose)).robot), 0.0)
+        if pairs:
+            a, b = pairs[0]
+            more = f" (and {len(pairs) - 1} more pair(s))" if len(pairs) > 1 else ""
+            raise SmmpError(f"{where}: the robot at ({pose[0]:g}, {pose[1]:g}, {pose[2]:g}) collides: {a} "
+                            f"with {b}{more}")
+        return pose
+
     def initial_world(self, start: tuple[float, float, float] | None = None, seed: int = 0) -> WorldState:
         """The world before the first action, the robot at ``start`` (default: sampled)."""
         return initial_world(self.problem, start if start is not None else self.sample_start(seed))
@@ -150,7 +178,9 @@ class Planner:
         """Plan every action; ``start`` (x, y, yaw) defaults to the start sampled for ``seed``.
         A task plan that cannot be had ends the result as :attr:`Failure.TASK_PLAN`."""
         t0 = time.perf_counter()
-        start = tuple(float(v) for v in start) if start is not None else self.sample_start(seed)
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise SmmpError(f"seed: expected a non-negative integer, got {seed!r}")
+        start = self.check_start(start) if start is not None else self.sample_start(seed)
         base = PlanResult(self.problem.name, str(self.problem.folder.resolve()), self.problem_hash,
                           self.stack.name, seed, start, False, stack=self.stack.to_dict())
         task = self.task_plan()

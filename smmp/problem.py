@@ -23,10 +23,12 @@ import numpy as np
 
 from smmp.binding import Action, bind_action, parse_pinned
 from smmp.errors import SmmpError
+from smmp.kinematics.compile import check_meshes
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.se3 import transform
 from smmp.kinematics.tree import Box, Capsule, Cylinder, Geometry, KinematicTree, Sphere
 from smmp.kinematics.urdf import load_urdf
+from smmp.limits import MAX_ARENA_SIDE_M, MAX_COORDINATE_M, MAX_GRID_CELLS, safe_name, toml_loads
 from smmp.robot import RobotModel, robot_by_name
 
 SCENE_FILE = "scene.toml"
@@ -200,7 +202,7 @@ def load_problem(path: str | Path) -> Problem:
     else:
         raise SmmpError(f"{path}: no such problem folder or scene file")
     try:
-        data = tomllib.loads(scene_file.read_text(encoding="utf-8"))
+        data = toml_loads(scene_file.read_text(encoding="utf-8"), str(scene_file))
     except tomllib.TOMLDecodeError as e:
         raise SmmpError(f"{scene_file}: invalid TOML: {_one_line(str(e))}") from None
     except (OSError, UnicodeDecodeError) as e:
@@ -248,17 +250,19 @@ class _Loader:
             self.fail(fld, f"expected a non-empty string, got {_show(v)}")
         return v
 
-    def number(self, v, fld: str, positive: bool = False) -> float:
+    def number(self, v, fld: str, positive: bool = False, bound: float | None = None) -> float:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             self.fail(fld, f"expected a number, got {_show(v)}")
         if positive and not v > 0:
             self.fail(fld, f"must be positive, got {v}")
+        if bound is not None and abs(v) > bound:
+            self.fail(fld, f"{v:g} is out of range: |value| at most {bound:g} m (docs/limits.md)")
         return float(v)
 
-    def vector(self, v, fld: str, n: int, positive: bool = False) -> np.ndarray:
+    def vector(self, v, fld: str, n: int, positive: bool = False, bound: float | None = None) -> np.ndarray:
         if not isinstance(v, list) or len(v) != n:
             self.fail(fld, f"expected a list of {n} numbers, got {_show(v)}")
-        return np.array([self.number(x, f"{fld}[{i}]", positive) for i, x in enumerate(v)])
+        return np.array([self.number(x, f"{fld}[{i}]", positive, bound) for i, x in enumerate(v)])
 
     def interval(self, v, fld: str, strict: bool = False) -> tuple[float, float]:
         lo, hi = self.vector(v, fld, 2)
@@ -269,7 +273,7 @@ class _Loader:
     def pose(self, t: dict, fld: str, need_xyz: bool = True) -> np.ndarray:
         if "xyz" not in t and need_xyz:
             self.fail(f"{fld}.xyz", "missing (required)")
-        xyz = self.vector(t["xyz"], f"{fld}.xyz", 3) if "xyz" in t else np.zeros(3)
+        xyz = self.vector(t["xyz"], f"{fld}.xyz", 3, bound=MAX_COORDINATE_M) if "xyz" in t else np.zeros(3)
         rpy = self.vector(t["rpy"], f"{fld}.rpy", 3) if "rpy" in t else np.zeros(3)
         return transform(xyz, rpy)
 
@@ -287,12 +291,16 @@ class _Loader:
     # -- sections ---------------------------------------------------------------------------
     def problem(self, data: dict) -> Problem:
         self.table(data, "", TOP_KEYS, required=("robot", "arena", "start"))
-        name = self.string(data["name"], "name") if "name" in data else self.folder.resolve().name
+        if "name" in data:
+            name = safe_name(self.string(data["name"], "name"), f"{self.file}: name")
+        else:
+            name = safe_name(self.folder.resolve().name, f"{self.file}: name (none given: the folder's name)")
         desc = self.string(data["description"], "description") if "description" in data else ""
         robot = robot_by_name(self.string(data["robot"], "robot"), where=f"{self.file}: robot")
 
         a = self.table(data["arena"], "arena", ("x", "y"), required=("x", "y"))
         arena = Arena(self.interval(a["x"], "arena.x", strict=True), self.interval(a["y"], "arena.y", strict=True))
+        self.arena_size(arena)
         start = self.region(data["start"], "start", arena, goals=None)
 
         obstacles = {n: self.obstacle(n, t) for n, t in self.named_tables(data.get("obstacles", {}), "obstacles").items()}
@@ -310,6 +318,20 @@ class _Loader:
         return Problem(name=name, folder=self.folder, scene_file=self.file, robot=robot,
                        scene=Scene(arena, obstacles, objects), start=start, pddl=pddl,
                        actions=actions, description=desc)
+
+    def arena_size(self, arena: Arena) -> None:
+        """At most MAX_ARENA_SIDE_M a side and MAX_GRID_CELLS cells of the base grid."""
+        from smmp.actions import GRID_RESOLUTION
+
+        for axis, (lo, hi) in (("x", arena.x), ("y", arena.y)):
+            if hi - lo > MAX_ARENA_SIDE_M:
+                self.fail(f"arena.{axis}", f"[{lo:g}, {hi:g}] is {hi - lo:g} m wide; at most {MAX_ARENA_SIDE_M:g} m "
+                                           "(docs/limits.md)")
+        cells = math.ceil((arena.x[1] - arena.x[0]) / GRID_RESOLUTION) * math.ceil((arena.y[1] - arena.y[0])
+                                                                                 / GRID_RESOLUTION)
+        if cells > MAX_GRID_CELLS:
+            self.fail("arena", f"{cells} occupancy-grid cells of {GRID_RESOLUTION:g} m; at most {MAX_GRID_CELLS} "
+                               f"(about {math.sqrt(MAX_GRID_CELLS) * GRID_RESOLUTION:.0f} m a side, docs/limits.md)")
 
     def region(self, v, fld: str, arena: Arena, goals) -> Region:
         t = self.table(v, fld, REGION_KEYS if goals is not None else REGION_KEYS[:3], required=("x", "y"))
@@ -336,13 +358,14 @@ class _Loader:
             self.fail(f"{fld}.shape", f"unknown shape {_show(shape)}; allowed: {', '.join(SHAPES)}")
         self.table(t, fld, ("shape", *SHAPES[shape], "xyz", "rpy"), required=(*SHAPES[shape], "xyz"))
         if shape == "box":
-            geom = Box(tuple(float(s) for s in self.vector(t["size"], f"{fld}.size", 3, positive=True)))
+            geom = Box(tuple(float(s) for s in self.vector(t["size"], f"{fld}.size", 3, positive=True,
+                                                              bound=MAX_COORDINATE_M)))
         elif shape == "sphere":
-            geom = Sphere(self.number(t["radius"], f"{fld}.radius", positive=True))
+            geom = Sphere(self.number(t["radius"], f"{fld}.radius", positive=True, bound=MAX_COORDINATE_M))
         else:
             cls = Cylinder if shape == "cylinder" else Capsule
-            geom = cls(self.number(t["radius"], f"{fld}.radius", positive=True),
-                       self.number(t["length"], f"{fld}.length", positive=True))
+            geom = cls(self.number(t["radius"], f"{fld}.radius", positive=True, bound=MAX_COORDINATE_M),
+                       self.number(t["length"], f"{fld}.length", positive=True, bound=MAX_COORDINATE_M))
         return Obstacle(name, geom, self.pose(t, fld))
 
     def scene_object(self, name: str, t: dict, arena: Arena) -> SceneObject:
@@ -358,6 +381,7 @@ class _Loader:
         rel = t["urdf"]
         try:
             tree = load_urdf(urdf, root_dir=self.folder)
+            check_meshes(tree)
         except SmmpError as e:
             self.fail(f"{fld}.urdf", str(e))
         moving = [j.name for j in tree.moving_joints()]

@@ -7,7 +7,6 @@ shape footprints are the convex hulls of their bounding boxes projected on it.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,17 +39,10 @@ class Frame:
 
 
 def load_result(path: str | Path) -> dict:
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise SmmpError(f"{path}: result file not found") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise SmmpError(f"{path}: not a JSON result file: {exc}") from None
-    for key in ("problem", "start", "steps"):
-        if key not in data:
-            raise SmmpError(f"{path}: not an smmp plan result (no {key!r})")
-    return data
+    """A result file, checked against its schema (:mod:`smmp.resultfile`)."""
+    from smmp.resultfile import load_result as checked
+
+    return checked(path)
 
 
 def _shapes(tree, poses):

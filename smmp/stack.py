@@ -20,6 +20,7 @@ from typing import Any, Mapping
 
 from smmp.components import KINDS, Choice
 from smmp.errors import SmmpError
+from smmp.limits import toml_loads
 from smmp.registry import Registry
 
 
@@ -61,7 +62,7 @@ def read_stack_toml(path: str | Path) -> dict[str, Any]:
     """The raw table of a stack file (checked later by :func:`stack_from_dict`)."""
     path = Path(path)
     try:
-        return tomllib.loads(path.read_text())
+        return toml_loads(path.read_text(encoding="utf-8"), str(path))
     except FileNotFoundError:
         raise SmmpError(f"{path}: stack file not found") from None
     except tomllib.TOMLDecodeError as exc:

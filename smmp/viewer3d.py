@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from smmp.outputs import write_atomic
 from smmp.world import object_link_poses
 
 ROOT = "/meshcat/smmp"
@@ -248,9 +249,15 @@ def _markers(problem, step, path) -> list[dict]:
 
 # -- page -------------------------------------------------------------------------------
 
+_SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028", "\u2029": "\\u2029"}
+
+
 def _script_json(value) -> str:
-    """JSON safe inside a ``<script>`` element (no ``</`` sequence can end it)."""
-    return json.dumps(value).replace("</", "<\\/")
+    """JSON safe inside a ``<script>`` element: no ``<``, ``>`` or ``&`` appears literally
+    (so neither ``</script>`` nor ``<!--`` can change how the page is parsed), and the
+    line separators JavaScript once refused in strings are escaped too."""
+    text = json.dumps(value)
+    return "".join(_SCRIPT_ESCAPES.get(ch, ch) for ch in text)
 
 
 def page(commands: list[dict], segments: list[Segment], title: str) -> str:
@@ -281,8 +288,7 @@ def write_html(problem, result: dict, path: Path, where: str = "result") -> Path
     status = "success" if result.get("success") else f"failed: {result.get('failure_reason', '')}"
     title = f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}"
     timed = [(s.step, s.timed) for s in steps]
-    path.write_text(page(build_commands(problem, timed, segments), segments, title), encoding="utf-8")
-    return path
+    return write_atomic(path, page(build_commands(problem, timed, segments), segments, title))
 
 
 _PAGE = """<!DOCTYPE html>

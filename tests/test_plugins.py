@@ -39,7 +39,8 @@ def test_throwaway_plugin_installed_via_entry_point_is_listed(tmp_path):
     comps = {(c["kind"], c["name"]): c for c in json.loads(out)["components"]}
     mine = comps[("initialiser", "throwaway-init")]
     assert mine["plugin"] == "throwaway"
-    assert mine["params"] == [{"name": "scale", "type": "float", "default": 0.5, "help": "how much"}]
+    assert mine["params"] == [{"name": "scale", "type": "float", "default": 0.5, "help": "how much",
+                               "allowed": "a finite float"}]
     text = subprocess.run([str(exe), "plugins"], capture_output=True, text=True, env=env,
                           cwd=ROOT, timeout=300, check=True).stdout
     assert "throwaway-init" in text and "scale (float) = 0.5" in text

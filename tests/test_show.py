@@ -4,7 +4,8 @@ import json
 
 import numpy as np
 
-from smmp.locate import find_problem
+from smmp.locate import find_problem, scene_hash
+from smmp.orchestrator import RESULT_VERSION
 from smmp.problem import load_problem
 from smmp.show import footprint, frames
 from smmp.kinematics.tree import Box
@@ -27,7 +28,8 @@ def hand_made_result():
     names = ["base_x", "base_y", "base_yaw", *problem.robot.arm_joints]
     home = [problem.robot.home[j] for j in problem.robot.arm_joints]
     wps = [[-2.0, 0.0, 0.0, *home], [-1.0, 0.0, 0.0, *home]]
-    return problem, {"problem": "door_corridor", "method": "hand", "seed": 0, "start": [-2.0, 0.0, 0.0],
+    return problem, {"version": RESULT_VERSION, "problem_hash": scene_hash(problem.folder),
+                     "problem": "door_corridor", "method": "hand", "seed": 0, "start": [-2.0, 0.0, 0.0],
                      "success": False, "failure_reason": "x: test", "steps": [
                          {"action": "pick-akr(door, handle)", "verb": "pick-akr", "object": "door",
                           "param": "handle", "success": False,

@@ -140,7 +140,11 @@ def test_export_rejects_bad_options(planned, args, message):
 
 def test_export_rejects_a_malformed_result(tmp_path):
     bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps({"problem": "door_corridor", "start": [-2, 0, 0], "steps": [
+    from smmp.locate import find_problem, scene_hash
+
+    bad.write_text(json.dumps({"version": 1, "problem": "door_corridor", "method": "hand", "success": False,
+                               "problem_hash": scene_hash(find_problem("door_corridor")),
+                               "start": [-2, 0, 0], "steps": [
         {"action": "pick-akr(door, handle)", "verb": "pick-akr", "object": "door", "param": "handle",
          "success": True, "trajectory": {"joint_names": ["x"], "waypoints": [[0]]}}]}))
     status, _, err = run_cli("export", str(bad))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from smmp.components import Choice, Component, Method, Param
 from smmp.hookspecs import hookimpl
+from smmp.limits import MAX_ARENA_SIDE_M, MAX_ATTEMPTS, MAX_WAYPOINTS
 
 from smmp_ompl.backend import BASE_BOUNDS, SPACES, RRTConnectBackend, RRTConnectSettings
 
@@ -15,28 +16,28 @@ def params() -> tuple[Param, ...]:
     d = RRTConnectSettings()
     return (
         Param("waypoints", "int", d.waypoints, "at least this many waypoints (constrained paths get more where "
-                                               "chords would leave the manifold)"),
+                                               "chords would leave the manifold)", min=2, max=MAX_WAYPOINTS),
         Param("time_limit", "float", d.time_limit, "seconds per action, capped by the action's budget; "
                                                    "<= 0: the budget (the paper used 300 s)"),
         Param("clearance", "float", d.clearance, "valid states keep this distance from obstacles and own links (m); "
-                                                 "lowered to 90% of the start/goal clearance if needed"),
-        Param("resolution", "float", d.resolution, "joint-space length between OMPL's motion checks (rad, m)"),
-        Param("delta", "float", d.delta, "step along the manifold of constrained motions, also its collision-check spacing"),
+                                                 "lowered to 90% of the start/goal clearance if needed", min=0, max=1.0),
+        Param("resolution", "float", d.resolution, "joint-space length between OMPL's motion checks (rad, m)", min=0, min_open=True),
+        Param("delta", "float", d.delta, "step along the manifold of constrained motions, also its collision-check spacing", min=0, min_open=True),
         Param("base_bounds", "str", d.base_bounds, "base x/y sampling bounds: a box around start and goal, or the "
                                                    "arena", choices=BASE_BOUNDS),
-        Param("base_padding", "float", d.base_padding, "padding of the 'box' base bounds around start and goal (m)"),
+        Param("base_padding", "float", d.base_padding, "padding of the 'box' base bounds around start and goal (m)", min=0, max=MAX_ARENA_SIDE_M),
         Param("constrained_space", "str", d.constrained_space, "OMPL constrained state space for a chain "
                                                                "constraint", choices=SPACES),
-        Param("constraint_tolerance", "float", d.constraint_tolerance, "OMPL's projection tolerance on h_chain"),
+        Param("constraint_tolerance", "float", d.constraint_tolerance, "OMPL's projection tolerance on h_chain", min=0, min_open=True),
         Param("range", "float", d.range, "RRT-Connect step length; <= 0: OMPL's default (atlas: rho_s)"),
         Param("atlas_rho", "float", d.atlas_rho, "atlas chart radius; <= 0: OMPL's default (0.1)"),
         Param("atlas_epsilon", "float", d.atlas_epsilon, "atlas chart validity distance; <= 0: OMPL's default (0.05)"),
         Param("atlas_exploration", "float", d.atlas_exploration, "atlas: share of samples that grow the atlas, "
                                                                  "in (0, 1); otherwise OMPL's default (0.75)"),
-        Param("simplify_time", "float", d.simplify_time, "seconds at most for OMPL's path simplification"),
+        Param("simplify_time", "float", d.simplify_time, "seconds at most for OMPL's path simplification", min=0),
         Param("chord_tolerance", "float", d.chord_tolerance, "chain error allowed on straight chords between "
-                                                             "waypoints (validator: 2e-2)"),
-        Param("attempts", "int", d.attempts, "planning attempts when the validator rejects a path"),
+                                                             "waypoints (validator: 2e-2)", min=0, min_open=True),
+        Param("attempts", "int", d.attempts, "planning attempts when the validator rejects a path", min=1, max=MAX_ATTEMPTS),
         Param("wrap_goal", "bool", d.wrap_goal, "shift revolute goal values by 2 pi (same pose) towards the start "
                                                 "where the limits allow"),
     )

@@ -10,8 +10,16 @@ from smmp.hookspecs import hookimpl
 
 from smmp_taskplan.engine import GROUNDING
 
+#: Fast Downward's aliases and portfolios (its driver/aliases.py), so a typo is refused
+#: naming [task_planner].alias instead of ending in the engine's INTERNAL_ERROR.
+FD_ALIASES = ("lama", "lama-first", "seq-opt-bjolp", "seq-opt-lmcut", "seq-sat-fd-autotune-1",
+              "seq-sat-fd-autotune-2", "seq-sat-lama-2011", "seq-opt-fdss-1", "seq-opt-fdss-2",
+              "seq-opt-merge-and-shrink", "seq-sat-fdss-1", "seq-sat-fdss-2", "seq-sat-fdss-2014",
+              "seq-sat-fdss-2018", "seq-sat-fdss-2023")
+
 _COMMON = (
-    Param("timeout", "float", 60.0, "time limit per call in seconds (parsing to search)"),
+    Param("timeout", "float", 60.0, "time limit per call in seconds (parsing to search)",
+          min=0, min_open=True),
     Param("grounding", "str", "auto",
           "auto: ground in UP first when the problem has disjunctions or equalities; up: always; engine: never",
           choices=GROUNDING),
@@ -40,7 +48,8 @@ def smmp_task_planners() -> list:
         kind="task_planner", name="fast-downward", factory=planners.fast_downward,
         summary="Fast Downward through Unified Planning (default: lama-first)",
         params=(
-            Param("alias", "str", "lama-first", "Fast Downward alias, e.g. lama-first, seq-opt-lmcut"),
+            Param("alias", "str", "lama-first", "Fast Downward alias, e.g. lama-first, seq-opt-lmcut",
+                  choices=FD_ALIASES),
             Param("search_config", "str", "",
                   "Fast Downward search string, e.g. 'lazy_greedy([ff()], preferred=[ff()])'; overrides alias"),
         ) + _COMMON,
@@ -55,8 +64,9 @@ def smmp_task_planners() -> list:
                   "siw-bfsf: SIW+, then BFS(f) if SIW+ fails; bfws; bfsf: BFS(f) alone; siw; siw+",
                   choices=tuple(SEARCHES)),
             Param("bfws", "str", "BFWS-f5", "BFWS variant when search = bfws", choices=BFWS_VARIANTS),
-            Param("iw_bound", "int", None, "width bound of SIW/SIW+ (default: LAPKT's, 1 for siw-bfsf, 2 for siw)"),
-            Param("max_novelty", "int", None, "novelty bound of BFS(f)/BFWS (default: LAPKT's, 2)"),
+            Param("iw_bound", "int", None, "width bound of SIW/SIW+ (default: LAPKT's, 1 for siw-bfsf, 2 for siw)",
+                  min=1, max=64),
+            Param("max_novelty", "int", None, "novelty bound of BFS(f)/BFWS (default: LAPKT's, 2)", min=1, max=64),
         ) + _COMMON,
         unavailable=lapkt_missing(),
     ))

@@ -7,6 +7,7 @@ finished trial on disk (resumable), prints the table and writes CSV, Markdown an
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 from smmp.errors import SmmpError
@@ -72,7 +73,9 @@ def stack_specs(args, registry) -> dict[str, dict]:
 
 
 def run(args) -> int:
-    from smmp.benchmark import (Trial, format_table, load_rows, run_benchmark, stderr_progress, summarise)
+    from smmp.benchmark import (SUMMARY_FIELDS, Trial, format_table, load_rows, run_benchmark, stderr_progress,
+                                summarise)
+    from smmp.outputs import write_atomic
     from smmp.plots import comparison_figure, cumulative_success_figure
     from smmp.registry import default_registry
 
@@ -80,14 +83,23 @@ def run(args) -> int:
         raise SmmpError(f"--trials: must be at least 1, got {args.trials}")
     if args.jobs < 1:
         raise SmmpError(f"--jobs: must be at least 1, got {args.jobs}")
+    from smmp.commands.plan import check_seed, planning_settings
+    from smmp.outputs import check_output_dir
+
+    check_seed(args.seed)
+    planning_settings(args.time_budget)  # a positive, finite budget
+    check_output_dir(args.out)
     registry = default_registry()
     specs = stack_specs(args, registry)
     problems = [resolve_problem(p.strip()) for p in args.problems.split(",") if p.strip()]
     from smmp.problem import load_problem
 
-    for p in problems:
-        load_problem(p)  # fail fast on a bad folder
-    trials = [Trial(p, name, args.seed + i) for p in problems for name in specs for i in range(args.trials)]
+    names = {p: load_problem(p).name for p in problems}  # fail fast on a bad folder
+    if len(set(names.values())) < len(names):
+        twice = sorted({n for n in names.values() if list(names.values()).count(n) > 1})
+        raise SmmpError(f"--problems: several folders hold a problem named {twice[0]!r}; "
+                        "trials are kept by problem name, so give each one once")
+    trials = [Trial(p, name, args.seed + i, names[p]) for p in problems for name in specs for i in range(args.trials)]
     out = Path(args.out)
     run_benchmark(trials, specs, out, jobs=args.jobs, time_budget=args.time_budget, progress=stderr_progress)
     wanted = {t.key for t in trials}
@@ -95,11 +107,12 @@ def run(args) -> int:
     summary = summarise(rows)
     table = format_table(summary)
     print(table)
-    (out / "summary.md").write_text(table + "\n")
-    with open(out / "summary.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(summary[0].keys()))
-        w.writeheader()
-        w.writerows(summary)
+    write_atomic(out / "summary.md", table + "\n")
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=SUMMARY_FIELDS)
+    w.writeheader()
+    w.writerows(summary)
+    write_atomic(out / "summary.csv", text.getvalue())
     figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
     print(f"results in {out}/ (trials.jsonl, summary.csv, summary.md, {', '.join(p.name for p in figs)})")
     return 0

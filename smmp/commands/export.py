@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
-from pathlib import Path
 
 
 def register(sub) -> None:
@@ -29,6 +29,7 @@ def run(args) -> int:
     from smmp.errors import SmmpError
     from smmp.export import FORMATS, timed_steps, to_csv, to_json, with_durations
     from smmp.locate import result_problem
+    from smmp.outputs import check_output_file, write_atomic
     from smmp.problem import load_problem
     from smmp.show import load_result
     from smmp.timing import DEFAULT_DT
@@ -36,19 +37,22 @@ def run(args) -> int:
     if args.format not in FORMATS:
         raise SmmpError(f"--format {args.format!r}: expected one of {', '.join(FORMATS)}")
     dt = DEFAULT_DT if args.dt is None else args.dt
-    if not dt > 0:
-        raise SmmpError(f"--dt {args.dt}: expected a positive number of seconds")
+    if not (dt > 0 and math.isfinite(dt)):
+        raise SmmpError(f"--dt {args.dt}: expected a positive, finite number of seconds")
+    if args.out:
+        check_output_file(args.out)
+    if args.record_durations:
+        check_output_file(args.result, "--record-durations: result file")
     result = load_result(args.result)
     problem = load_problem(result_problem(result, args.result, args.problem))
     steps = timed_steps(problem, result, dt=dt, where=args.result)
     text = to_csv(steps) if args.format == "csv" else to_json(result, steps)
     if args.out:
-        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out).write_text(text)
+        write_atomic(args.out, text)
     else:
         sys.stdout.write(text)
     if args.record_durations:
-        Path(args.result).write_text(json.dumps(with_durations(result, steps), indent=1))
+        write_atomic(args.result, json.dumps(with_durations(result, steps), indent=1))
     summary = ", ".join(f"{t.step.action} {t.timed.duration:.2f} s" for t in steps) or "no successful action"
     print(f"timed: {summary}" + (f"; wrote {args.out}" if args.out else ""), file=sys.stderr)
     return 0

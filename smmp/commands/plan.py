@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from dataclasses import replace
-from pathlib import Path
 
 from smmp.errors import SmmpError
 
@@ -35,9 +35,15 @@ def parse_start(text: str | None):
         vals = [float(v) for v in text.split(",")]
     except ValueError:
         vals = []
-    if len(vals) != 3:
-        raise SmmpError(f"--start: expected X,Y,YAW (three numbers), got {text!r}")
+    if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+        raise SmmpError(f"--start: expected X,Y,YAW (three finite numbers), got {text!r}")
     return tuple(vals)
+
+
+def check_seed(seed: int, what: str = "--seed") -> int:
+    if seed < 0:
+        raise SmmpError(f"{what}: expected a non-negative integer, got {seed}")
+    return seed
 
 
 def planning_settings(time_budget: float | None):
@@ -46,23 +52,25 @@ def planning_settings(time_budget: float | None):
     settings = PlanningSettings()
     if time_budget is None:
         return settings
-    if not time_budget > 0:
-        raise SmmpError(f"--time-budget: must be positive, got {time_budget}")
+    if not (time_budget > 0 and math.isfinite(time_budget)):
+        raise SmmpError(f"--time-budget: must be positive and finite (seconds), got {time_budget}")
     return replace(settings, time_budget=time_budget)
 
 
 def run(args) -> int:
+    from smmp.outputs import check_output_file, write_atomic
     from smmp.planner import Planner
 
-    planner = Planner(args.problem, method=args.method, stack=args.stack,
-                      settings=planning_settings(args.time_budget))
+    seed, start, settings = check_seed(args.seed), parse_start(args.start), planning_settings(args.time_budget)
+    out = check_output_file(args.out) if args.out else None  # before planning: a result is never lost
+    planner = Planner(args.problem, method=args.method, stack=args.stack, settings=settings)
+    if start is not None:
+        planner.check_start(start, "--start")
     progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
-    result = planner.plan(seed=args.seed, start=parse_start(args.start), progress=progress)
+    result = planner.plan(seed=seed, start=start, progress=progress)
     print_summary(result)
-    if args.out:
-        out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(timed_result(planner.problem, result.to_dict()), indent=1))
+    if out is not None:
+        write_atomic(out, json.dumps(timed_result(planner.problem, result.to_dict()), indent=1))
         print(f"result written to {out}")
     else:
         print("no result file written (give --out FILE to keep the trajectories)")

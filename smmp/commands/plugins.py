@@ -23,7 +23,8 @@ def listing() -> dict:
             comps.append({
                 "kind": kind, "name": comp.name, "plugin": comp.plugin, "summary": comp.summary,
                 "available": comp.available, "unavailable": comp.unavailable,
-                "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help}
+                "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help,
+                            "allowed": p.range_text()}
                            for p in comp.params],
             })
     methods = [{
@@ -48,7 +49,7 @@ def run(args) -> int:
         if not comp["available"]:
             print(f"{'':<17}UNAVAILABLE: {comp['unavailable']}")
         for p in comp["params"]:
-            print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}")
+            print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}  [allowed: {p['allowed']}]")
     for m in data["methods"]:
         parts = ", ".join(f"{k}={c['name']}" for k, c in m["stack"].items())
         print(f"{'method':<15} {m['name']:<20} [{m['plugin']}]  {m['summary']}")

@@ -22,13 +22,15 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from smmp.locate import result_problem
+    from smmp.outputs import check_output_file
     from smmp.problem import load_problem
     from smmp.show import figure, load_result
     from smmp.viewer3d import write_html
 
+    base = Path(args.out) if args.out else Path(args.result).with_suffix("")
+    check_output_file(base.with_suffix(".html"), "--out" if args.out else "output (next to the result)")
     result = load_result(args.result)
     problem = load_problem(result_problem(result, args.result, args.problem))
-    base = Path(args.out) if args.out else Path(args.result).with_suffix("")
     base.parent.mkdir(parents=True, exist_ok=True)
     paths = figure(problem, result, base) + [write_html(problem, result, base.with_suffix(".html"), where=args.result)]
     if args.plots:

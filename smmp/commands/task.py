@@ -8,6 +8,7 @@ validator rejected.
 from __future__ import annotations
 
 import json
+import math
 
 from smmp.errors import SmmpError
 from smmp.registry import default_registry
@@ -102,8 +103,8 @@ def exit_status(res: TaskPlanResult) -> int:
 
 def run(args) -> int:
     params = parse_params(args.planner, args.param)
-    if args.timeout is not None and args.timeout <= 0:
-        raise SmmpError(f"--timeout: must be positive, got {args.timeout:g}")
+    if args.timeout is not None and not (args.timeout > 0 and math.isfinite(args.timeout)):
+        raise SmmpError(f"--timeout: must be positive and finite (seconds), got {args.timeout:g}")
     planner = create_task_planner(args.planner, params, where=f"--planner {args.planner}")
     res = planner.solve(args.domain, args.problem, timeout=args.timeout)
     if args.json:

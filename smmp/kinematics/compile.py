@@ -255,8 +255,29 @@ def _convex_hull(path: str, scale: tuple[float, float, float]):
         bvh = coal.MeshLoader().load(path, np.array(scale, dtype=float))
         bvh.buildConvexHull(True, "Qt")
     except Exception as e:  # coal raises plain RuntimeErrors / ValueErrors for bad files
-        raise SmmpError(f"{path}: cannot load mesh ({e})") from None
+        raise SmmpError(f"{path}: cannot load mesh: {_mesh_error(str(e))}") from None
     return bvh.convex
+
+
+def _mesh_error(text: str) -> str:
+    """coal's several-line loader message (source file, function, hint) as its gist."""
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    if any(ln.startswith("message:") for ln in lines):
+        start = next(i for i, ln in enumerate(lines) if ln.startswith("message:"))
+        lines = [ln for ln in lines[start + 1:] if not ln.startswith("Hint:")] or [lines[start][8:].strip()]
+    return " ".join(" ".join(lines).split())[:300] or "unreadable"
+
+
+def check_meshes(tree: KinematicTree) -> None:
+    """Load every mesh of ``tree`` now (each once, cached for compiling), so a broken file is
+    reported when the problem is read, naming the link, not in the middle of planning."""
+    for name, link in tree.links.items():
+        for g in link.geometries:
+            if isinstance(g.shape, Mesh):
+                try:
+                    _coal_shape(g.shape)
+                except SmmpError as e:
+                    raise SmmpError(f"link '{name}' <mesh>: {e}") from None
 
 
 def _disabled(pairs, tree: KinematicTree, static_names: list[str]) -> set[frozenset[str]]:

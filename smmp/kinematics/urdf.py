@@ -33,6 +33,7 @@ import numpy as np
 
 from smmp.errors import SmmpError
 from smmp.kinematics.se3 import transform
+from smmp.limits import SAFE_NAME, SAFE_NAME_TEXT
 from smmp.kinematics.tree import Box, Capsule, Cylinder, Geometry, Joint, KinematicTree, Link, Mesh, Sphere
 
 SUPPORTED_JOINT_TYPES = ("fixed", "revolute", "continuous", "prismatic")
@@ -67,6 +68,12 @@ class _Parser:
         line = self.lines.get(id(elem)) if elem is not None else None
         at = f" (line {line})" if line else ""
         raise SmmpError(f"{self.source}: {what}{at}")
+
+    def safe(self, elem, what: str, name: str) -> None:
+        """Names end up in pages, paths and PDDL: only :data:`SAFE_NAME` characters."""
+        if not SAFE_NAME.fullmatch(name) or len(name) > 200:
+            shown = repr(name) if len(name) <= 40 else repr(name[:40]) + "..."
+            self.fail(elem, f"<{what} name={shown}>: bad name: use {SAFE_NAME_TEXT}")
 
     # -- XML with line numbers -------------------------------------------------------------
     def read_xml(self, text: str) -> ET.Element:
@@ -132,6 +139,7 @@ class _Parser:
             name = le.get("name")
             if not name:
                 self.fail(le, "<link>: missing attribute 'name'")
+            self.safe(le, "link", name)
             if name in links:
                 self.fail(le, f"link '{name}': defined twice")
             links[name] = self.link(le, name)
@@ -245,6 +253,7 @@ class _Parser:
         name = je.get("name")
         if not name:
             self.fail(je, "<joint>: missing attribute 'name'")
+        self.safe(je, "joint", name)
         where = f"joint '{name}'"
         jtype = je.get("type")
         if jtype not in SUPPORTED_JOINT_TYPES:
