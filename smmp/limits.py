@@ -36,7 +36,7 @@ MAX_TRIES = 1_000_000
 MAX_ATTEMPTS = 1000
 #: Nesting of TOML tables/arrays and of PDDL parentheses.
 MAX_TOML_DEPTH = 32
-MAX_PDDL_DEPTH = 64
+MAX_PDDL_DEPTH = 32
 #: Names that come from files (scene, objects, links, joints) and end up in pages and paths.
 SAFE_NAME = re.compile(r"[A-Za-z0-9_.-]+")
 SAFE_NAME_TEXT = "letters, digits, '_', '.' or '-'"

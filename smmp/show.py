@@ -49,7 +49,9 @@ def _shapes(tree, poses):
     return [footprint(g.shape, poses[name] @ g.origin) for name, link in tree.links.items() for g in link.geometries]
 
 
-def frames(problem, result: dict) -> list[Frame]:
+def frames(problem, result: dict, where: str = "result") -> list[Frame]:
+    from smmp.replay import step_action
+
     robot = problem.robot
     world = initial_world(problem, tuple(result["start"]))
     held = None  # (object, grasped link, ee -> link)
@@ -58,6 +60,10 @@ def frames(problem, result: dict) -> list[Frame]:
         traj = step.get("trajectory")
         if not traj:
             continue
+        step_action(problem, step, f"{where}: steps[{i}]")  # names a verb, object and param of this scene
+        missing = [n for n in robot.arm_joints if n not in traj["joint_names"]]
+        if missing:
+            raise SmmpError(f"{where}: steps[{i}].trajectory: no joint {missing[0]!r} of the robot")
         names = traj["joint_names"]
         for q in np.asarray(traj["waypoints"], dtype=float):
             values = dict(zip(names, q))
@@ -88,14 +94,14 @@ def static_polygons(problem) -> list[tuple[str, np.ndarray]]:
     return [(o.name, footprint(o.shape, o.pose)) for o in problem.scene.obstacles.values()]
 
 
-def figure(problem, result: dict, out_base: Path, every: int = 4) -> list[Path]:
+def figure(problem, result: dict, out_base: Path, every: int = 4, where: str = "result") -> list[Path]:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon
 
-    fr = frames(problem, result)
+    fr = frames(problem, result, where)
     fig, ax = plt.subplots(figsize=(8, 7))
     for _, poly in static_polygons(problem):
         ax.add_patch(Polygon(poly, closed=True, color="0.55"))
@@ -115,14 +121,14 @@ def figure(problem, result: dict, out_base: Path, every: int = 4) -> list[Path]:
     ax.set_xlim(*arena.x)
     ax.set_ylim(*arena.y)
     ax.set_aspect("equal")
-    _start_and_goal_markers(ax, problem, result)
+    _start_and_goal_markers(ax, problem, result, where)
     status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
     ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
     ax.legend(fontsize=7, loc="best")
     return save_figure(fig, out_base)
 
 
-def _start_and_goal_markers(ax, problem, result: dict) -> None:
+def _start_and_goal_markers(ax, problem, result: dict, where: str = "result") -> None:
     """Axes in metres; the start pose, each pick's grasp target and each place's goal state."""
     from matplotlib.patches import Polygon
 
@@ -134,7 +140,7 @@ def _start_and_goal_markers(ax, problem, result: dict) -> None:
     ax.plot(x, y, "o", ms=8, mfc="white", mec="k", label="start", zorder=5)
     ax.annotate("", (x + 0.5 * np.cos(yaw), y + 0.5 * np.sin(yaw)), (x, y), arrowprops={"arrowstyle": "->"})
     labelled = set()
-    for step in replay(problem, result):
+    for step in replay(problem, result, where=where):
         goal, spec = step.problem.goal, step.spec
         if spec.verb == "pick-akr":
             p = np.asarray(goal.pose)[:3, 3]

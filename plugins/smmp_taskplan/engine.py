@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from smmp.taskplan import ERROR, SOLVED, TIMEOUT, UNSOLVABLE, TaskPlanResult
 
-from smmp_taskplan.pddl import read_problem
+from smmp_taskplan.pddl import contradictory_init, read_problem, unsolvable_on_its_face
 from smmp_taskplan.stats import parse_enhsp_log, parse_fast_downward_log
 
 #: How the problem reaches the engine: "auto" grounds in UP when the problem has disjunctive
@@ -78,6 +78,17 @@ def ground_if_needed(problem, grounding: str, engine_name: str, notes: list[str]
     return grounded.problem, grounded.map_back_action_instance
 
 
+def facial_verdict(problem, problem_path: str, target=None) -> str:
+    """Why the task is unsolvable on its face (contradictory initial state or goal, no
+    action; ``target``: the problem after UP grounding, whose actions may all be gone), or ""."""
+    why = contradictory_init(problem_path) or unsolvable_on_its_face(problem)
+    if not why and target is not None and target is not problem:
+        why = unsolvable_on_its_face(target)
+        if why:
+            why = f"after grounding, {why} (no ground action is applicable)" if not target.actions else why
+    return why
+
+
 def validate_plan(problem, plan) -> tuple[bool, str]:
     """``(valid, message)``: UP's sequential plan validator on ``plan`` for ``problem``."""
     from unified_planning.shortcuts import PlanValidator
@@ -110,7 +121,12 @@ def solve_here(spec: EngineSpec, domain_path: str, problem_path: str, timeout: f
     problem, notes = read_problem(domain_path, problem_path)
     engine_name = spec.up_name
 
-    target, back = ground_if_needed(problem, spec.grounding, engine_name, notes)
+    why = facial_verdict(problem, problem_path)
+    target, back = (problem, None) if why else ground_if_needed(problem, spec.grounding, engine_name, notes)
+    why = why or facial_verdict(problem, problem_path, target)
+    if why:
+        return TaskPlanResult(UNSOLVABLE, engine=engine_name, total_time=time.perf_counter() - start,
+                              message=f"unsolvable: {why}", notes=notes)
 
     remaining = timeout - (time.perf_counter() - start)
     if remaining <= 0:

@@ -21,18 +21,23 @@ import json
 import sys
 
 ERROR_FILE = "lapkt.error"
+#: Exit status when the grounder proves the goal unreachable (a verdict, not a failure).
+UNREACHABLE_EXIT = 5
 
 
 def main(argv: list[str]) -> int:
     planner_class, options = argv[0], json.loads(argv[1])
     from lapkt import planner
     from lapkt.pddl.tarski import ground_generate_task
+    from tarski.grounding.errors import ReachabilityLPUnsolvable
 
     engine = getattr(planner, planner_class)()
     for attr, value in options.items():
         setattr(engine, attr, value)
     try:
         ground_generate_task("domain.pddl", "problem.pddl", engine)
+    except ReachabilityLPUnsolvable:
+        return UNREACHABLE_EXIT
     except Exception as exc:  # noqa: BLE001 - Tarski and clingo raise many kinds
         with open(ERROR_FILE, "w") as f:
             f.write(f"{type(exc).__name__}: {' '.join(str(exc).split())[:300]}")

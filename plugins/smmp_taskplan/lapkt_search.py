@@ -30,8 +30,8 @@ from pathlib import Path
 
 from smmp.taskplan import ERROR, SOLVED, TIMEOUT, UNSOLVABLE, SearchStage, TaskPlanResult
 
-from smmp_taskplan.engine import ground_if_needed, validate_plan
-from smmp_taskplan.lapkt_run import ERROR_FILE
+from smmp_taskplan.engine import facial_verdict, ground_if_needed, validate_plan
+from smmp_taskplan.lapkt_run import ERROR_FILE, UNREACHABLE_EXIT
 from smmp_taskplan.pddl import read_problem
 from smmp_taskplan.stats import parse_lapkt_log
 
@@ -175,11 +175,16 @@ def solve_with_lapkt(spec: LapktSpec, domain_path: str, problem_path: str, timeo
     start = time.perf_counter()
     engine_name = spec.engine
     problem, notes = read_problem(domain_path, problem_path)
-    target, back = ground_if_needed(problem, spec.grounding, engine_name, notes)
+    why = facial_verdict(problem, problem_path)
+    target, back = (problem, None) if why else ground_if_needed(problem, spec.grounding, engine_name, notes)
+    why = why or facial_verdict(problem, problem_path, target)
 
     def result(status, message, log="", **kw):
         return TaskPlanResult(status, engine=engine_name, total_time=time.perf_counter() - start,
                               message=message, notes=notes, log=log, **kw)
+
+    if why:
+        return result(UNSOLVABLE, f"unsolvable: {why}")
 
     writer = PDDLWriter(target)
     writer.write_domain(DOMAIN)
@@ -188,6 +193,9 @@ def solve_with_lapkt(spec: LapktSpec, domain_path: str, problem_path: str, timeo
     remaining = timeout - (time.perf_counter() - start)
     outcome, code = _run_lapkt(spec, remaining) if remaining > 0 else ("timeout", None)
     log = _read(OUTPUT) + (("\n--- " + LOG + " ---\n" + _read(LOG)) if search.log_file else "")
+    if code == UNREACHABLE_EXIT:
+        return result(UNSOLVABLE, "unsolvable: LAPKT's grounder (Tarski) proved the goal unreachable "
+                                  "(relaxed reachability)", log)
     if code == 3:
         return result(ERROR, f"LAPKT's grounder (Tarski) failed: {_read(ERROR_FILE)}", log)
     if code not in (0, None):

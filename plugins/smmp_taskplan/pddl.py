@@ -18,11 +18,15 @@ import re
 from pathlib import Path
 
 from smmp.errors import SmmpError
+from smmp.limits import MAX_PDDL_DEPTH, paren_depth
 
 _COMMENT = re.compile(r";[^\n]*")
 _DERIVED_RULE = re.compile(r"\(\s*:derived\b", re.IGNORECASE)
 _DERIVED_FLAG = re.compile(r":derived-predicates\b", re.IGNORECASE)
 _UP_LOCATION = re.compile(r"line:? (\d+), col:? ?(\d+)")
+_DOMAIN_NAME = re.compile(r"\(\s*define\s*\(\s*domain\s+([^\s()]+)\s*\)", re.IGNORECASE)
+_PROBLEM_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)\s*\)", re.IGNORECASE)
+_TOKEN = re.compile(r"[()]|[^\s()]+")
 
 
 def _read(path: Path, role: str) -> str:
@@ -58,6 +62,11 @@ def prepare_texts(domain_path: Path, problem_path: Path) -> tuple[str, str, list
     """The two files' text as UP will read it, and notes on what was adjusted."""
     domain = _read(domain_path, "domain")
     problem = _read(problem_path, "problem")
+    for path, text in ((domain_path, domain), (problem_path, problem)):
+        deepest = paren_depth(_without_comments(text))
+        if deepest > MAX_PDDL_DEPTH:
+            raise SmmpError(f"{path}: nested too deeply ({deepest} levels of parentheses; at most {MAX_PDDL_DEPTH})")
+    _check_domain_name(domain_path, domain, problem_path, problem)
     notes: list[str] = []
     rule = _DERIVED_RULE.search(_without_comments(domain))
     if rule:
@@ -71,6 +80,71 @@ def prepare_texts(domain_path: Path, problem_path: Path) -> tuple[str, str, list
         notes.append(f"ignored the :derived-predicates requirement in the {which} "
                      "(no derived predicate is defined; the UP PDDL reader rejects the flag)")
     return domain, problem, notes
+
+
+def _check_domain_name(domain_path: Path, domain: str, problem_path: Path, problem: str) -> None:
+    """The problem's ``(:domain NAME)`` is the domain it is solved against (names compare
+    case-insensitively, as PDDL's do)."""
+    d = _DOMAIN_NAME.search(_without_comments(domain))
+    p = _PROBLEM_DOMAIN.search(_without_comments(problem))
+    if d is None:
+        return  # not a domain: the reader says what is wrong with it
+    if p is None:
+        raise SmmpError(f"{problem_path}: no (:domain NAME): a problem must name the domain it is for "
+                        f"({domain_path} defines '{d.group(1)}')")
+    if p.group(1).lower() != d.group(1).lower():
+        raise SmmpError(f"{problem_path}: line {_line_of(problem, p.start())}: (:domain {p.group(1)}) names another "
+                        f"domain than {domain_path}, which defines '{d.group(1)}'")
+
+
+def _sexpr(text: str) -> list:
+    """``text`` (comments blanked, depth already bounded) as nested lists of lower-case atoms."""
+    stack: list[list] = [[]]
+    for tok in _TOKEN.findall(text):
+        if tok == "(":
+            stack.append([])
+        elif tok == ")":
+            if len(stack) > 1:
+                done = stack.pop()
+                stack[-1].append(done)
+        else:
+            stack[-1].append(tok.lower())
+    return stack[0]
+
+
+def contradictory_init(problem_path: str | Path) -> str:
+    """Why the problem's ``(:init ...)`` contradicts itself on its face (an atom stated both
+    true and ``(not ...)``), or "" when it does not."""
+    text = _without_comments(_read(Path(problem_path), "problem"))
+    for top in _sexpr(text):
+        for part in top if isinstance(top, list) else ():
+            if isinstance(part, list) and part and part[0] == ":init":
+                pos = {tuple(a) for a in part[1:] if isinstance(a, list) and a and a[0] != "not"
+                       and all(isinstance(x, str) for x in a)}
+                neg = {tuple(a[1]) for a in part[1:] if isinstance(a, list) and len(a) == 2 and a[0] == "not"
+                       and isinstance(a[1], list) and all(isinstance(x, str) for x in a[1])}
+                both = sorted(pos & neg)
+                if both:
+                    return f"the initial state states ({' '.join(both[0])}) both true and false"
+    return ""
+
+
+def unsolvable_on_its_face(problem) -> str:
+    """Why the UP ``problem`` cannot be solved, seen without search: its goal simplifies to
+    false, or it has no action and its goal does not hold initially; "" otherwise."""
+    goal = problem.environment.expression_manager.And(problem.goals).simplify()
+    if goal.is_false():
+        return "the goal is contradictory (it simplifies to false)"
+    if problem.actions:
+        return ""
+    try:
+        from unified_planning.shortcuts import SequentialSimulator
+
+        with SequentialSimulator(problem=problem) as sim:
+            holds = sim.is_goal(sim.get_initial_state())
+    except Exception:  # noqa: BLE001 - a kind the simulator cannot evaluate: leave it to the engine
+        return ""
+    return "" if holds else "there is no action and the goal does not hold in the initial state"
 
 
 def _describe(exc: BaseException) -> tuple[str, int | None, int | None]:
@@ -130,6 +204,8 @@ def read_problem(domain_path: str | Path, problem_path: str | Path, environment=
     domain, problem, notes = prepare_texts(domain_path, problem_path)
     try:
         parsed = PDDLReader(environment).parse_problem_string(domain, problem)
+    except RecursionError:
+        raise SmmpError(f"{problem_path}: nested too deeply for the PDDL reader (with {domain_path})") from None
     except Exception as exc:  # noqa: BLE001 - UP raises many kinds; find which file is at fault
         try:
             PDDLReader(environment).parse_problem_string(domain, None)

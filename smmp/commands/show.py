@@ -32,7 +32,7 @@ def run(args) -> int:
     result = load_result(args.result)
     problem = load_problem(result_problem(result, args.result, args.problem))
     base.parent.mkdir(parents=True, exist_ok=True)
-    paths = figure(problem, result, base) + [write_html(problem, result, base.with_suffix(".html"), where=args.result)]
+    paths = figure(problem, result, base, where=args.result) + [write_html(problem, result, base.with_suffix(".html"), where=args.result)]
     if args.plots:
         from smmp.showplots import plots
 
