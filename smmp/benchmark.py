@@ -76,7 +76,7 @@ def _torn_trial(line: bytes) -> str:
     if all(found):
         problem, method, seed = (m.group(1).strip('"') for m in found)
         return f"{problem} {method} seed {seed}"
-    return "its trial"
+    return ""
 
 
 def repair_trials(out_dir: Path) -> str:
@@ -95,9 +95,10 @@ def repair_trials(out_dir: Path) -> str:
         fh.flush()
         os.fsync(fh.fileno())
     write_atomic(path, b"".join(line + b"\n" for line in good))
-    which = ", ".join(_torn_trial(line) for line in bad[:3]) + (", ..." if len(bad) > 3 else "")
-    return (f"repaired {path}: {len(bad)} torn line(s) moved to {torn}; {which} will run again "
-            f"({len(good)} trials kept)")
+    known = list(dict.fromkeys(t for t in map(_torn_trial, bad) if t))
+    which = (", ".join(known[:3]) + (", ..." if len(known) > 3 else "")) if known else "their trials"
+    kept = len({row_key(json.loads(line)) for line in good})
+    return f"repaired {path}: {len(bad)} torn line(s) moved to {torn}; {which} will run again ({kept} trials kept)"
 
 
 def load_rows(out_dir: Path) -> list[dict]:
