@@ -354,7 +354,7 @@ class _Loader:
         if "shape" not in t:
             self.fail(f"{fld}.shape", f"missing (required; one of {', '.join(SHAPES)})")
         shape = t["shape"]
-        if shape not in SHAPES:
+        if not isinstance(shape, str) or shape not in SHAPES:
             self.fail(f"{fld}.shape", f"unknown shape {_show(shape)}; allowed: {', '.join(SHAPES)}")
         self.table(t, fld, ("shape", *SHAPES[shape], "xyz", "rpy"), required=(*SHAPES[shape], "xyz"))
         if shape == "box":

@@ -18,10 +18,12 @@ from pathlib import Path
 from typing import Any
 
 from smmp.errors import SmmpError
-from smmp.limits import safe_name
+from smmp.limits import MAX_COORDINATE_M, MAX_WAYPOINTS, safe_name
 from smmp.orchestrator import RESULT_VERSION
 
 HASH_RE = re.compile(r"sha256:[0-9a-f]{64}")
+#: A backend may return more waypoints than it was asked for (RRT-Connect densifies chords).
+MAX_RESULT_WAYPOINTS = 100 * MAX_WAYPOINTS
 
 
 def _kind(v: Any) -> str:
@@ -94,6 +96,8 @@ def validate_result(data: Any, where: str) -> dict:
         c.fail("start", f"expected [x, y, yaw], got {_kind(start)}")
     for i, v in enumerate(start):
         c.number(v, f"start[{i}]")
+        if abs(v) > MAX_COORDINATE_M:
+            c.fail(f"start[{i}]", f"{v:g} is out of range (|value| at most {MAX_COORDINATE_M:g})")
     c.boolean(c.need(data, "success", ""), "success")
     for key in ("failure", "failure_kind", "timing_error"):
         c.string(data.get(key), key, optional=True)
@@ -136,6 +140,8 @@ def _step(c: _Checker, step, fld: str) -> None:
     rows = c.need(traj, "waypoints", f"{tf}.")
     if not isinstance(rows, list) or not rows:
         c.fail(f"{tf}.waypoints", f"expected a non-empty list of waypoints, got {_kind(rows)}")
+    if len(rows) > MAX_RESULT_WAYPOINTS:
+        c.fail(f"{tf}.waypoints", f"{len(rows)} waypoints; at most {MAX_RESULT_WAYPOINTS}")
     for t, row in enumerate(rows):
         if not isinstance(row, list) or len(row) != len(names):
             c.fail(f"{tf}.waypoints[{t}]", f"expected {len(names)} numbers (one per joint name), got {_kind(row)}"
@@ -143,6 +149,8 @@ def _step(c: _Checker, step, fld: str) -> None:
         for v in row:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 c.fail(f"{tf}.waypoints[{t}]", f"expected finite numbers, got {_kind(v)}")
+            if abs(v) > MAX_COORDINATE_M:
+                c.fail(f"{tf}.waypoints[{t}]", f"{v:g} is out of range (|value| at most {MAX_COORDINATE_M:g})")
 
 
 def load_result(path: str | Path) -> dict:

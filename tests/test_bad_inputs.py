@@ -136,6 +136,7 @@ CLI = [
     (["task", AKR_DOMAIN, PDDL / "akr-household.pddl", "--param", "timeout=nan"], "timeout: nan is not a finite number"),
     (["export", "{result}", "--dt", "nan"], "--dt nan: expected a positive, finite number"),
     (["export", "{result}", "--dt", "inf"], "--dt inf: expected a positive, finite number"),
+    (["export", "{result}", "--dt", "1e-300"], "--dt 1e-300: out of range; allowed: 0.0001 to 10 seconds"),
     (["export", "{result}", "--out", "{tmp}"], "is a folder; give a file name"),
     (["show", "{result}", "--out", "{file}/page"], "is a file, not a folder"),
 ]
@@ -251,6 +252,8 @@ RESULTS = [
     (_with(_traj(waypoints=[[0.0] * 8 + [float("nan")]])), "waypoints[0]: expected finite numbers, got the number nan"),
     (_with(_traj(waypoints=[[0.0] * 8 + ["x"]])), "waypoints[0]: expected finite numbers, got the string 'x'"),
     (_with(_traj(joint_names=["a"] * 9)), "steps[0].trajectory: "),
+    (_with(_traj(waypoints=[[1e300] + [0.0] * 8])), "waypoints[0]: 1e+300 is out of range"),
+    (_with(lambda d: d.update(start=[-2.0, 1e9, 0.0])), "start[1]: 1e+09 is out of range"),
     (_with(_step(verb="fly-akr")), "steps[0]"),
     (_with(lambda d: d.update(problem_hash="sha256:" + "0" * 64)), "its scene has changed since this result"),
     (_with(lambda d: d.update(problem_path="/nowhere", problem="no_such_problem")),

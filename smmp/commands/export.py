@@ -7,6 +7,9 @@ import math
 import sys
 
 
+MIN_DT, MAX_DT = 1e-4, 10.0  # s between samples: finer would only make huge files
+
+
 def register(sub) -> None:
     p = sub.add_parser("export", help="timed joint trajectories of a result (TOPP-RA): CSV or ROS-shaped JSON",
                        description="Time-parameterise every successful action of a result file within the joint "
@@ -39,6 +42,8 @@ def run(args) -> int:
     dt = DEFAULT_DT if args.dt is None else args.dt
     if not (dt > 0 and math.isfinite(dt)):
         raise SmmpError(f"--dt {args.dt}: expected a positive, finite number of seconds")
+    if not MIN_DT <= dt <= MAX_DT:
+        raise SmmpError(f"--dt {args.dt}: out of range; allowed: {MIN_DT:g} to {MAX_DT:g} seconds")
     if args.out:
         check_output_file(args.out)
     if args.record_durations:
