@@ -8,11 +8,13 @@ baselines and single-action goal selection all draw their goals from it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.goals import goal_reached, task_residual
 from smmp.kinematics.collision import distance_rows
 from smmp.motion import Deadline, TaskGoal
@@ -99,12 +101,16 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 free_pose: Callable[[float, float, float], bool] | None = None,
                 arm_spread: float | None = 0.3, tries: int = 100,
                 near: tuple[float, float, float] | None = None,
-                near_spread: tuple[float, float] = (0.3, 0.6)) -> Callable[[np.random.Generator], np.ndarray]:
+                near_spread: tuple[float, float] = (0.3, 0.6),
+                arm_uniform: float = 0.5) -> Callable[[np.random.Generator], np.ndarray]:
     """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere, or
     (half of the seeds, when ``near`` is given) normally spread around the base pose
     ``near``; in either case a pose ``free_pose`` accepts, when given (up to ``tries``
-    draws). The arm at ``q_ref`` plus normal noise of ``arm_spread`` rad (uniform within
-    limits when None); ``fixed`` joints (index -> value) set."""
+    draws). The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
+    [−π, π]), so that every IK branch (shoulder left or right, elbow up or down, wrist
+    flipped) and targets far from the home pose (a handle at 0.3 m) are reached; the others
+    at ``q_ref`` plus normal noise of ``arm_spread`` rad (uniform for all when None);
+    ``fixed`` joints (index -> value) set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
     bx, by = akr.base_dofs[0], akr.base_dofs[1]
     byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
@@ -114,7 +120,7 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     def draw(rng: np.random.Generator):
         if near is not None and rng.random() < 0.5:  # around the carried-along base pose
             xy = np.asarray(near[:2]) + rng.normal(0.0, near_spread[0], 2)
-            return xy, float(np.clip(near[2] + rng.normal(0.0, near_spread[1]), -np.pi, np.pi))
+            return xy, angles.wrap(near[2] + rng.normal(0.0, near_spread[1]))
         r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
         xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
         return xy, rng.uniform(-np.pi, np.pi)
@@ -128,7 +134,7 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
         q[bx], q[by] = xy
         if byaw is not None:
             q[byaw] = yaw
-        if arm_spread is None:
+        if arm_spread is None or rng.random() < arm_uniform:
             q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
         else:
             q[arm] = np.clip(q_ref[arm] + rng.normal(0.0, arm_spread, len(arm)), lo[arm], hi[arm])
@@ -139,30 +145,77 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     return seed
 
 
+@dataclass(frozen=True)
+class GoalSampling:
+    """What goal sampling found and why the other tries gave nothing, by cause:
+    ``did not converge``, ``collided with NAME`` (the pair's other side), or a cause the
+    caller's ``accept`` gave (``base unreachable``, ...)."""
+
+    tries: int
+    solutions: int
+    causes: Mapping[str, int] = field(default_factory=dict)
+    out_of_time: bool = False  # sampling stopped at the deadline
+
+    def describe(self) -> str:
+        """``300 tries: 212 did not converge, 61 collided (most with table_b), 27 base unreachable``."""
+        collided = {k[len(COLLIDED):]: v for k, v in self.causes.items() if k.startswith(COLLIDED)}
+        parts = [(v, k) for k, v in self.causes.items() if not k.startswith(COLLIDED)]
+        if collided:
+            most = max(collided, key=collided.get)
+            parts.append((sum(collided.values()), f"collided (most with {most})"))
+        text = ", ".join(f"{v} {k}" for v, k in sorted(parts, key=lambda p: -p[0]))
+        return (f"{self.tries} tries, {self.solutions} goals" + (f": {text}" if text else "")
+                + ("; stopped when the time budget ran out" if self.out_of_time else ""))
+
+
+COLLIDED = "collided with "
+
+
+def _failure_cause(akr, q, goal, settings: IKSettings, margin: float) -> str:
+    """Why an IK solve failed: it did not reach the goal, or reached it in collision."""
+    if not _converged(akr, q, _tight(goal, settings.goal_margin), settings):
+        return "did not converge"
+    pairs = akr.compiled.colliding_pairs(q, margin)
+    if not pairs:
+        return "did not converge"
+    robot = set(akr.compiled.geom_owner) - set(akr.compiled.static_names)
+    a, b = pairs[0]
+    other = b if a in robot else a
+    return COLLIDED + other.split("/")[0]
+
+
 def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Generator, *,
                                max_solutions: int, max_tries: int, collision_margin: float = 0.0,
                                settings: IKSettings = IKSettings(), deadline: Deadline | None = None,
-                               accept: Callable[[np.ndarray], bool] | None = None,
-                               enough: int = 0, patience: int = 0) -> tuple[list[np.ndarray], int]:
-    """Collision-free goal configurations, at most ``max_solutions``; returns (solutions, tries).
+                               accept: Callable[[np.ndarray], str] | None = None,
+                               enough: int = 0, patience: int = 0) -> tuple[list[np.ndarray], GoalSampling]:
+    """Collision-free goal configurations, at most ``max_solutions``, and a
+    :class:`GoalSampling` report of why the other tries failed.
 
-    With ``patience``, sampling also stops after that many tries once ``enough`` solutions
-    are found: where goals are rare, a few are worth more than the time to find many."""
+    ``accept(q)`` returns the empty string to keep a solution, else the cause it is
+    rejected for. With ``patience``, sampling also stops after that many tries once
+    ``enough`` solutions are found: where goals are rare, a few are worth more than the
+    time to find many."""
     out: list[np.ndarray] = []
-    tries = 0
+    causes: Counter = Counter()
+    tries, out_of_time = 0, False
     while len(out) < max_solutions and tries < max_tries:
         if patience and tries >= patience and len(out) >= max(1, enough):
             break
         if deadline is not None and deadline.expired():
+            out_of_time = True
             break
         tries += 1
         q, ok = solve_ik(akr, goal, seeder(rng), settings, collision_margin=collision_margin)
         if not ok:
+            causes[_failure_cause(akr, q, goal, settings, collision_margin)] += 1
             continue
-        if accept is not None and not accept(q):
+        why = accept(q) if accept is not None else ""
+        if why:
+            causes[why] += 1
             continue
         out.append(q)
-    return out, tries
+    return out, GoalSampling(tries, len(out), dict(causes), out_of_time)
 
 
 def weighted_distance(q_from: np.ndarray, q_to: np.ndarray, weights: np.ndarray) -> float:

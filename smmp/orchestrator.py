@@ -195,15 +195,16 @@ def _attempt(ap: ActionProblem, backend, initialiser, query: MotionQuery) -> tup
     return step, result
 
 
-def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str]:
-    """The refiner's ranked goals and info, or (nothing, {}, error text) when it raised."""
+def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str, str]:
+    """The refiner's ranked goals, info and explanation of finding none; or (nothing, {},
+    "", error text) when it raised."""
     try:
         selection = refiner.select_goals(request)
     except SmmpError:
         raise
     except Exception as exc:
-        return [], {}, _component_error(exc)
-    return list(selection.goals), dict(selection.info), ""
+        return [], {}, "", _component_error(exc)
+    return list(selection.goals), dict(selection.info), selection.why_none, ""
 
 
 def plan_actions(problem, components: "Components", actions: Sequence[Action], world: WorldState, seed: int,
@@ -228,9 +229,9 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
         t0 = time.perf_counter()
         ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
-        refine_error = ""
+        refine_error = why_none = ""
         if i not in pending:
-            pending[i], refine_info[i], refine_error = _select_goals(refiner, request)
+            pending[i], refine_info[i], why_none, refine_error = _select_goals(refiner, request)
         t2 = time.perf_counter()
         acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
         acc["build_s"] += t1 - t0
@@ -251,7 +252,8 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             elif had_goals:
                 failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent"
             elif acc["motion_s"] == 0:
-                failure, reason = Failure.NO_GOAL, "no IK goal: no valid goal configuration found"
+                failure, reason = Failure.NO_GOAL, ("no IK goal: no valid goal configuration found"
+                                                    + (f" ({why_none})" if why_none else ""))
             else:
                 failure, reason = Failure.NO_GOAL, "no IK goal: every goal configuration was tried"
             step = StepRecord(actions[i], False, failure, reason)

@@ -21,6 +21,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.actions import ActionProblem, PlanningSettings, apply_action, build_action_problem
 from smmp.binding import Action, bind_plan
 from smmp.errors import SmmpError
@@ -144,13 +145,20 @@ class Planner:
         """The strict, backend-independent verdict on a trajectory of ``ap``."""
         return validate(ap.problem, trajectory)
 
+    def _start(self, start) -> tuple[float, float, float]:
+        """A given start pose, checked: three finite numbers, the yaw wrapped into (−π, π]."""
+        values = tuple(float(v) for v in start)
+        if len(values) != 3 or not all(np.isfinite(values)):
+            raise SmmpError(f"start: expected three finite numbers x, y, yaw, got {start!r}")
+        return values[0], values[1], angles.wrap(values[2])
+
     # -- planning ----------------------------------------------------------------------
     def plan(self, seed: int = 0, start: tuple[float, float, float] | None = None,
              progress: Callable[[str], None] | None = None) -> PlanResult:
         """Plan every action; ``start`` (x, y, yaw) defaults to the start sampled for ``seed``.
         A task plan that cannot be had ends the result as :attr:`Failure.TASK_PLAN`."""
         t0 = time.perf_counter()
-        start = tuple(float(v) for v in start) if start is not None else self.sample_start(seed)
+        start = self._start(start) if start is not None else self.sample_start(seed)
         base = PlanResult(self.problem.name, str(self.problem.folder.resolve()), self.problem_hash,
                           self.stack.name, seed, start, False, stack=self.stack.to_dict())
         task = self.task_plan()

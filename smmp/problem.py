@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.binding import Action, bind_action, parse_pinned
 from smmp.errors import SmmpError
 from smmp.kinematics.fk import forward_kinematics
@@ -58,14 +59,16 @@ class Region:
     goal: str | None = None
 
     def contains(self, x: float, y: float, yaw: float | None = None) -> bool:
+        """Inside the rectangle, and (when given) ``yaw`` in the interval modulo 2π."""
         ok = self.x[0] <= x <= self.x[1] and self.y[0] <= y <= self.y[1]
         if yaw is not None:
-            ok = ok and self.yaw[0] <= yaw <= self.yaw[1]
+            ok = ok and angles.within(yaw, *self.yaw)
         return ok
 
     def sample(self, rng: np.random.Generator) -> tuple[float, float, float]:
-        """One uniform (x, y, yaw); collision rejection is the caller's job."""
-        return (float(rng.uniform(*self.x)), float(rng.uniform(*self.y)), float(rng.uniform(*self.yaw)))
+        """One uniform (x, y, yaw), the yaw wrapped into (−π, π]; collision rejection is the
+        caller's job."""
+        return (float(rng.uniform(*self.x)), float(rng.uniform(*self.y)), angles.wrap(rng.uniform(*self.yaw)))
 
     @property
     def center(self) -> tuple[float, float, float]:

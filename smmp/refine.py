@@ -14,7 +14,7 @@ from typing import Any, Callable, Mapping, Optional, Protocol
 
 import numpy as np
 
-from smmp.ik import IKSettings, sample_goal_configurations
+from smmp.ik import GoalSampling, IKSettings, sample_goal_configurations
 from smmp.kinematics.collision import close_pairs
 from smmp.motion import Deadline, MotionProblem
 
@@ -41,6 +41,7 @@ class GoalSelection:
 
     goals: tuple[np.ndarray, ...]
     info: Mapping[str, Any] = field(default_factory=dict)
+    why_none: str = ""  # when ``goals`` is empty: why, for the plan's failure reason
 
 
 class Refiner(Protocol):
@@ -60,19 +61,22 @@ def base_clear(akr, q: np.ndarray, clearance: float) -> bool:
 
 
 def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: float,
-                    base_clearance: float = 0.0) -> list[np.ndarray]:
+                    base_clearance: float = 0.0) -> tuple[list[np.ndarray], GoalSampling]:
     """Valid (in-limit, in-tolerance, collision-free) goals whose base the grid can reach
-    and whose base body keeps ``base_clearance`` from obstacles."""
+    and whose base body keeps ``base_clearance`` from obstacles, and the sampling report."""
     problem = request.problem
     akr = problem.akr
     start_xy = problem.q_start[akr.base_dofs[:2]]
     grid = problem.scene.grid
 
-    def reachable(q: np.ndarray) -> bool:
-        return (grid is None or grid.reachable(start_xy, q[akr.base_dofs[:2]])) and base_clear(akr, q, base_clearance)
+    def accept(q: np.ndarray) -> str:
+        if grid is not None and not grid.reachable(start_xy, q[akr.base_dofs[:2]]):
+            return "base unreachable"
+        if not base_clear(akr, q, base_clearance):
+            return "base too close to an obstacle"
+        return ""
 
-    found, _ = sample_goal_configurations(
+    return sample_goal_configurations(
         akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,
-        collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=reachable,
+        collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=accept,
         enough=ENOUGH_GOALS, patience=max_tries // 3)
-    return found

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from smmp import angles
 from smmp.errors import SmmpError
 from smmp.kinematics.fk import forward_kinematics
 from smmp.kinematics.tree import Box, Cylinder, Sphere, Capsule
@@ -45,8 +46,10 @@ FLOOR_POSE_JOINTS = ("base_x", "base_y", "base_yaw")  # the base joints a floor 
 
 
 def base_pose_values(pose: tuple[float, float, float]) -> dict[str, float]:
-    """Virtual base joint values of a floor pose (x, y, yaw); any other base joint stays 0."""
-    return {name: float(v) for name, v in zip(FLOOR_POSE_JOINTS, pose)}
+    """Virtual base joint values of a floor pose (x, y, yaw), the yaw wrapped into the yaw
+    joint's (−π, π]; any other base joint stays 0."""
+    x, y, yaw = (float(v) for v in pose)
+    return dict(zip(FLOOR_POSE_JOINTS, (x, y, angles.wrap(yaw))))
 
 
 def floor_pose(values) -> np.ndarray:

@@ -88,3 +88,26 @@ def test_travel_counts_base_and_arm_only(door_request):
     moved = q.copy()
     moved[0] += 1.0  # base x by 1 m, weight 2 -> cost 4
     assert travel(request, q, request, moved) == pytest.approx(4.0)
+
+
+def test_goal_sampling_says_why_it_found_nothing(door_request):
+    """An unreachable goal (the handle 3 m up): every try is accounted for, by cause."""
+    import dataclasses
+
+    from smmp.ik import GoalSampling, sample_goal_configurations
+    from smmp.refine import GoalRequest
+
+    ap, request = make_request(door_request)
+    goal = request.problem.goal
+    pose = np.array(goal.pose)
+    pose[2, 3] = 3.0
+    high = dataclasses.replace(request.problem, goal=dataclasses.replace(goal, pose=pose))
+    found, report = sample_goal_configurations(high.akr, high.goal, request.seeder, np.random.default_rng(0),
+                                               max_solutions=2, max_tries=12)
+    assert found == [] and report.tries == 12 and sum(report.causes.values()) == 12
+    assert report.describe().startswith("12 tries, 0 goals: 12 did not converge")
+    selection = NearestGoal(2, 12, 0.02, 0.0).select_goals(dataclasses.replace(request, problem=high))
+    assert selection.goals == () and selection.why_none.startswith("12 tries, 0 goals")
+    assert GoalSampling(10, 1, {"did not converge": 6, "collided with wall": 2, "collided with door": 1,
+                                "base unreachable": 1}).describe() == (
+        "10 tries, 1 goals: 6 did not converge, 3 collided (most with wall), 1 base unreachable")

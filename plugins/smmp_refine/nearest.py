@@ -23,7 +23,9 @@ class NearestGoal:
     base_clearance: float
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
-        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
+        found, report = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin,
+                                        self.base_clearance)
         q0 = request.problem.q_start
         costs = [weighted_distance(q0, q, request.weights) for q in found]
-        return GoalSelection(tuple(found[k] for k in np.argsort(costs, kind="stable")))
+        return GoalSelection(tuple(found[k] for k in np.argsort(costs, kind="stable")), {"sampling": report.describe()},
+                             why_none="" if found else report.describe())

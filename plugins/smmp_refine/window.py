@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
+from smmp.ik import GoalSampling
 from smmp.refine import GoalRequest, GoalSelection, candidate_goals
 
 
@@ -59,14 +60,16 @@ class WindowRefiner:
     collision_margin: float
     base_clearance: float
 
-    def _layer(self, request: GoalRequest) -> list[np.ndarray]:
-        found = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin, self.base_clearance)
-        return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng)
+    def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling]:
+        found, report = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin,
+                                        self.base_clearance)
+        return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng), report
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
-        layers = [(request, self._layer(request))]
-        if not layers[0][1]:
-            return GoalSelection((), {"layers": 1})
+        first, report = self._layer(request)
+        layers = [(request, first)]
+        if not first:
+            return GoalSelection((), {"layers": 1, "sampling": report.describe()}, why_none=report.describe())
         for _ in range(self.window):
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():
@@ -74,7 +77,7 @@ class WindowRefiner:
             nxt = prev_req.next_request(prev[0])
             if nxt is None:
                 break
-            configs = self._layer(nxt)
+            configs, _ = self._layer(nxt)
             if not configs:
                 break  # nothing to learn from further ahead
             layers.append((nxt, configs))
@@ -111,4 +114,4 @@ class WindowRefiner:
             if k >= 0:
                 best_first[k] = min(best_first[k], c)
         order = np.argsort(best_first, kind="stable")
-        return GoalSelection(tuple(layers[0][1][k] for k in order), {"layers": len(layers)})
+        return GoalSelection(tuple(first[k] for k in order), {"layers": len(layers), "sampling": report.describe()})

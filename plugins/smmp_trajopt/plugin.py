@@ -44,6 +44,8 @@ def params() -> tuple[Param, ...]:
         Param("time_limit", "float", d.time_limit, "seconds per SQP solve (the action's time budget caps it)"),
         Param("retries", "int", d.retries, "attempts per action, later ones from a perturbed initialisation (authors: 5)"),
         Param("retry_perturbation", "float", d.retry_perturbation, "amplitude of a retry's smooth random bump (m, rad)"),
+        Param("structured_retries", "bool", d.structured_retries,
+              "attempts 2 and 3 turn the base yaw and the arm late / early before random bumps"),
         Param("refine_passes", "int", d.refine_passes, "re-solves after adding samples where the dense check collides"),
         Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance"),
         Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)"),

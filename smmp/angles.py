@@ -1,0 +1,26 @@
+"""Angles: one convention wherever a yaw or a revolute joint value enters.
+
+Headings are kept in (−π, π], the range of the virtual base's yaw joint, so a start yaw of
+3.1416 (a user's π) becomes −3.14159… instead of a joint-limit violation of 7e-6 later on.
+Intervals of headings (a region's ``yaw``) are compared modulo 2π.
+"""
+
+from __future__ import annotations
+
+import math
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap(angle: float) -> float:
+    """``angle`` in (−π, π]."""
+    a = math.fmod(float(angle) + math.pi, TWO_PI)
+    a = a + TWO_PI if a <= 0.0 else a
+    return a - math.pi
+
+
+def within(angle: float, lo: float, hi: float, tol: float = 1e-9) -> bool:
+    """Whether ``angle`` lies in the interval [lo, hi] modulo 2π (an interval at most 2π wide)."""
+    if hi - lo >= TWO_PI - tol:
+        return True
+    return (float(angle) - lo + tol) % TWO_PI <= (hi - lo) + 2 * tol
