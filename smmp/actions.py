@@ -96,7 +96,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
     robot = problem.robot
     obj = problem.object(action.object)
     seed_reach = SEED_REACH
-    carried = None
+    carried, resting = None, ()
     if action.verb == "pick-akr":
         if world.held is not None:
             raise SmmpError(f"{action}: the gripper already holds {world.held.object!r}")
@@ -130,6 +130,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             carried = _carried_base(problem, world, action.object, held.link, g.joints)
         else:
             goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
+            resting = support_pairs(akr.compiled, attachment.tree.links, g.support) if g.support else ()
             fixed = {}
             target_xy = g.pose[:2, 3]
             # a tool's goal link is away from the hand: seed the base that much further out
@@ -142,7 +143,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
     scene = SceneContext(grid=base_grid(problem, static), footprint=base_footprint(problem, static),
                          base_region=base_region(obj, action))
     mp = MotionProblem(action=str(action), akr=akr, q_start=q_start, goal=goal,
-                       safety_distance=settings.safety_distance, scene=scene)
+                       safety_distance=settings.safety_distance, scene=scene, resting_pairs=resting)
     return ActionProblem(action, mp, np.asarray(target_xy, dtype=float), fixed, weights,
                          seed_reach, carried)
 
@@ -175,6 +176,18 @@ def _grasped_at(problem, world, name, link, joints) -> np.ndarray:
     w = world.copy()
     w.object_joints[name].update(joints)
     return object_link_poses(problem, w, name)[link][:2, 3]
+
+
+def support_pairs(compiled, object_links, support: str) -> tuple[int, ...]:
+    """Pairs of the placed object's links and the geometry of its ``support`` (an obstacle,
+    or an object whose geometries are named ``support/link/index``): resting contact."""
+    links = set(object_links)
+
+    def of_support(name: str) -> bool:
+        return name == support or name.startswith(f"{support}/")
+
+    return tuple(k for k, (a, b) in enumerate(compiled.pair_names)
+                 if (a in links and of_support(b)) or (b in links and of_support(a)))
 
 
 def _exempt_resting_contacts(akr, q_start, margin, robot, attachment, static):

@@ -16,7 +16,7 @@ import numpy as np
 
 from smmp import angles
 from smmp.goals import goal_reached, task_residual
-from smmp.kinematics.collision import distance_rows
+from smmp.kinematics.collision import close_pairs, distance_rows
 from smmp.motion import Deadline, TaskGoal
 
 
@@ -49,13 +49,19 @@ def _tight(goal: TaskGoal, margin: float) -> TaskGoal:
 
 
 def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSettings(),
-             active: np.ndarray | None = None, collision_margin: float | None = None) -> tuple[np.ndarray, bool]:
+             active: np.ndarray | None = None, collision_margin: float | None = None,
+             resting: tuple[int, ...] = ()) -> tuple[np.ndarray, bool]:
     """Damped least squares from ``q0``; ``active`` masks the joints IK may move.
 
     With ``collision_margin``, pairs closer than it join the least-squares problem as
     hinge rows pushing them apart (weight ``collision_weight``); a solution must then be
-    clear of every pair by the margin as well.
+    clear of every pair by the margin as well — but ``resting`` pairs (a placed object on
+    its support) by 0 only.
     """
+    margins = None
+    if collision_margin is not None:
+        margins = np.full(len(akr.compiled.pair_names), float(collision_margin))
+        margins[list(resting)] = 0.0
     lo, hi = akr.compiled.lower, akr.compiled.upper
     q = np.clip(np.asarray(q0, dtype=float).copy(), lo, hi)
     mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
@@ -74,20 +80,30 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
         clear = True
         if collision_margin is not None and (avoiding or _converged(akr, q, tight, settings)):
             avoiding = True  # collisions are only pushed apart near a solution: cheaper
-            d, Jd, _ = distance_rows(akr.compiled, q, collision_margin)
-            if len(d):
+            d, Jd, ids = distance_rows(akr.compiled, q, collision_margin)
+            close = d < margins[ids]
+            if np.any(close):
                 clear = False
                 w = settings.collision_weight
-                r, J = np.concatenate([r, w * (d - collision_margin)]), np.vstack([J, w * Jd])
+                r = np.concatenate([r, w * (d[close] - margins[ids][close])])
+                J = np.vstack([J, w * Jd[close]])
         if clear and _converged(akr, q, tight, settings):
             return q, True
         Ja = J[:, mask]
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
         dq *= min(1.0, settings.step_limit / max(1e-12, np.max(np.abs(dq))))
         q[mask] = np.clip(q[mask] + dq, lo[mask], hi[mask])
-    if collision_margin is not None and akr.compiled.in_collision(q, collision_margin):
+    if collision_margin is not None and not _clear(akr, q, collision_margin, margins):
         return q, False
     return q, _converged(akr, q, tight, settings)
+
+
+def _clear(akr, q, margin: float, margins: np.ndarray) -> bool:
+    """Every pair at least its own margin away (``margins``: per pair, at most ``margin``)."""
+    if not akr.compiled.in_collision(q, margin):
+        return True
+    res = close_pairs(akr.compiled, q, margin)
+    return not np.any(res.distance < margins[res.pair_ids])
 
 
 def _converged(akr, q, goal, settings) -> bool:
@@ -188,7 +204,8 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
                                max_solutions: int, max_tries: int, collision_margin: float = 0.0,
                                settings: IKSettings = IKSettings(), deadline: Deadline | None = None,
                                accept: Callable[[np.ndarray], str] | None = None,
-                               enough: int = 0, patience: int = 0) -> tuple[list[np.ndarray], GoalSampling]:
+                               enough: int = 0, patience: int = 0,
+                               resting: tuple[int, ...] = ()) -> tuple[list[np.ndarray], GoalSampling]:
     """Collision-free goal configurations, at most ``max_solutions``, and a
     :class:`GoalSampling` report of why the other tries failed.
 
@@ -206,7 +223,7 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
             out_of_time = True
             break
         tries += 1
-        q, ok = solve_ik(akr, goal, seeder(rng), settings, collision_margin=collision_margin)
+        q, ok = solve_ik(akr, goal, seeder(rng), settings, collision_margin=collision_margin, resting=resting)
         if not ok:
             causes[_failure_cause(akr, q, goal, settings, collision_margin)] += 1
             continue

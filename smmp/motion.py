@@ -96,6 +96,10 @@ class MotionProblem:
     goal: TaskGoal
     safety_distance: float = 0.03
     scene: SceneContext = SceneContext()
+    # resting contact: pairs (indices into akr.compiled.pair_names) of the placed object and
+    # the support its goal rests on. They keep no safety distance (0 instead) and may touch,
+    # within smmp.validate.RESTING_TOLERANCE; every other pair keeps the margin
+    resting_pairs: tuple[int, ...] = ()
 
     @property
     def joint_names(self) -> list[str]:

@@ -125,6 +125,7 @@ class Goal:
     pose: np.ndarray | None = None
     position_only: bool = True
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE
+    support: str | None = None  # pose goals: the obstacle or object the placed object rests on
 
     @property
     def kind(self) -> str:
@@ -186,7 +187,7 @@ class Problem:
 TOP_KEYS = ("name", "description", "robot", "arena", "start", "obstacles", "objects", "pddl", "actions")
 OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions")
 GRASP_KEYS = ("link", "xyz", "rpy")
-GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance")
+GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance", "support")
 REGION_KEYS = ("x", "y", "yaw", "goal")
 
 
@@ -304,6 +305,7 @@ class _Loader:
             if n in obstacles:
                 self.fail(f"objects.{n}", f"name '{n}' is already used by obstacles.{n}; names must be unique")
             objects[n] = self.scene_object(n, t, arena)
+        self.check_supports(obstacles, objects)
 
         if "pddl" in data:
             pddl = self.inside_folder(data["pddl"], "pddl", "PDDL problem file")
@@ -313,6 +315,16 @@ class _Loader:
         return Problem(name=name, folder=self.folder, scene_file=self.file, robot=robot,
                        scene=Scene(arena, obstacles, objects), start=start, pddl=pddl,
                        actions=actions, description=desc)
+
+    def check_supports(self, obstacles: dict, objects: dict) -> None:
+        """A goal's ``support`` names an obstacle or another object."""
+        for name, obj in objects.items():
+            for goal in obj.goals.values():
+                if goal.support is not None and (goal.support == name or
+                                                 goal.support not in obstacles and goal.support not in objects):
+                    known = ", ".join([*obstacles, *(o for o in objects if o != name)]) or "none"
+                    self.fail(f"objects.{name}.goals.{goal.name}.support",
+                              f"no obstacle or other object '{goal.support}' (known: {known})")
 
     def region(self, v, fld: str, arena: Arena, goals) -> Region:
         t = self.table(v, fld, REGION_KEYS if goals is not None else REGION_KEYS[:3], required=("x", "y"))
@@ -417,7 +429,7 @@ class _Loader:
         if ("joints" in t) == ("xyz" in t):
             self.fail(fld, "give either joints = {joint = value} (a joint goal) or xyz [+ rpy] (a pose goal)")
         if "joints" in t:
-            for k in ("link", "rpy", "angle_tolerance"):
+            for k in ("link", "rpy", "angle_tolerance", "support"):
                 if k in t:
                     self.fail(f"{fld}.{k}", "only for pose goals (this goal has joints)")
             joints = self.joint_values(t["joints"], f"{fld}.joints", tree, rel)
@@ -430,8 +442,9 @@ class _Loader:
         ang = self.number(t.get("angle_tolerance", DEFAULT_ANGLE_TOLERANCE), f"{fld}.angle_tolerance", positive=True)
         if "angle_tolerance" in t and "rpy" not in t:
             self.fail(f"{fld}.angle_tolerance", "needs rpy (without rpy the goal is position only)")
+        support = self.string(t["support"], f"{fld}.support") if "support" in t else None
         return Goal(name, tolerance=tol, link=link, pose=self.pose(t, fld), position_only="rpy" not in t,
-                    angle_tolerance=ang)
+                    angle_tolerance=ang, support=support)
 
     def actions(self, v, objects: dict[str, SceneObject]) -> tuple[Action, ...]:
         if not isinstance(v, list):

@@ -79,4 +79,4 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
     return sample_goal_configurations(
         akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,
         collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=accept,
-        enough=ENOUGH_GOALS, patience=max_tries // 3)
+        enough=ENOUGH_GOALS, patience=max_tries // 3, resting=problem.resting_pairs)

@@ -10,7 +10,8 @@ waypoints, and reaches the task goal. Tolerances (see docs/validation.md):
   constraint-satisfying waypoints drifts to second order in the step);
 * collision: no pair with signed distance below zero at any sample, where samples are
   spaced so that no link frame moves more than ``resolution`` (half the safety distance,
-  at most 2 cm) between two of them;
+  at most 2 cm) between two of them; a placed object and its support (resting contact,
+  ``MotionProblem.resting_pairs``) may touch, down to ``RESTING_TOLERANCE``;
 * goal: the task goal's own tolerance at the last waypoint.
 """
 
@@ -29,6 +30,7 @@ START_TOL = 1e-6
 CHAIN_TOL = 5e-3
 CHAIN_TOL_DENSE = 2e-2
 MAX_RESOLUTION = 0.02
+RESTING_TOLERANCE = 0.002  # m: a placed object may sink this far into its support (contact, not collision)
 
 
 @dataclass(frozen=True)
@@ -57,12 +59,23 @@ def _frame_positions(model, data, q) -> np.ndarray:
     return np.array([f.translation for f in data.oMf])
 
 
-def colliding_pair(compiled, q) -> str | None:
-    """Names of the first colliding pair at ``q`` (signed distance below zero), or None."""
+def colliding_pair(compiled, q, resting: tuple[int, ...] = ()) -> str | None:
+    """Names of the first colliding pair at ``q`` (signed distance below zero), or None.
+    ``resting`` pairs (resting contact) collide only deeper than ``RESTING_TOLERANCE``."""
     if not compiled.in_collision(q, 0.0):
         return None
-    pairs = compiled.colliding_pairs(q, 0.0)
-    return " vs ".join(pairs[0]) if pairs else "unknown pair"
+    ids = compiled.colliding_pair_ids(q, 0.0)
+    if resting:
+        from smmp.kinematics.collision import pair_distances
+
+        calm = set(resting) & set(ids)
+        if calm:
+            res = pair_distances(compiled, q, sorted(calm))
+            calm = {int(k) for k, d in zip(res.pair_ids, res.distance) if d >= -RESTING_TOLERANCE}
+        ids = [k for k in ids if k not in calm]
+        if not ids:
+            return None
+    return " vs ".join(compiled.pair_names[ids[0]]) if ids else "unknown pair"
 
 
 def dense_samples(compiled, waypoints: np.ndarray, resolution: float):
@@ -112,7 +125,7 @@ def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
             if err > tol:
                 checks.update(samples=samples, chain_error=err)
                 return _fail(Failure.CHAIN, f"chain constraint: error {err:.3g} at waypoint {t:.2f} (tol {tol:g})", checks)
-        pair = colliding_pair(compiled, q)
+        pair = colliding_pair(compiled, q, problem.resting_pairs)
         if pair is not None:
             checks.update(samples=samples)
             return _fail(Failure.COLLISION, f"collision: {pair} at waypoint {t:.2f}", checks)

@@ -182,7 +182,8 @@ class TrajOptProblem:
         if akr.chain_dim > 0:
             groups.append(chain_group(akr, T, full, range(1, T), weight=s.chain_weight))
         if self.K > 0 and len(self.c.pair_names):
-            self.slots = CollisionSlots(self.c, self.d_safe, s.collision_margin, self.K)
+            self.slots = CollisionSlots(self.c, self.d_safe, s.collision_margin, self.K,
+                                        resting=problem.resting_pairs)
             groups.append(collision_group(self.slots, T, full, samples.waypoints, weight=s.collision_weight))
             if len(samples.seg_t):
                 groups.append(collision_between_group(self.slots, full, samples.seg_t, samples.seg_a,
@@ -459,7 +460,8 @@ class TrajOptBackend:
             failure, reason = check.failure, check.reason
             if failure is not Failure.COLLISION:
                 return _Attempt(W, failure, reason, log)
-            hits = dense_hits(problem.akr.compiled, W, sampling_resolution(problem.safety_distance))
+            hits = dense_hits(problem.akr.compiled, W, sampling_resolution(problem.safety_distance),
+                              resting=problem.resting_pairs)
             if not hits or p == s.refine_passes:
                 break
             tp = tp.with_samples([h[0] for h in hits], [h[1] for h in hits])

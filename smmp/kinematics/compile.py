@@ -133,12 +133,16 @@ class CompiledModel:
         return bool(pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data,
                                           np.asarray(q, dtype=float), True))
 
-    def colliding_pairs(self, q, margin: float = 0.0) -> list[tuple[str, str]]:
-        """Owner names of every pair closer than ``margin`` (for reports, not the hot path)."""
+    def colliding_pair_ids(self, q, margin: float = 0.0) -> list[int]:
+        """Indices (into ``pair_names``) of every pair closer than ``margin`` (not the hot path)."""
         self.set_margin(margin)
         pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data,
                               np.asarray(q, dtype=float), False)
-        return [self.pair_names[k] for k, r in enumerate(self.geom_data.collisionResults) if r.isCollision()]
+        return [k for k, r in enumerate(self.geom_data.collisionResults) if r.isCollision()]
+
+    def colliding_pairs(self, q, margin: float = 0.0) -> list[tuple[str, str]]:
+        """Owner names of every pair closer than ``margin`` (for reports, not the hot path)."""
+        return [self.pair_names[k] for k in self.colliding_pair_ids(q, margin)]
 
 
 def compile_tree(tree: KinematicTree, root_pose=None, static: Iterable[StaticObstacle] = (),

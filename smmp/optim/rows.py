@@ -22,7 +22,7 @@ import numpy as np
 
 from smmp.kinematics.collision import distance_rows
 from smmp.optim.sqp import ConstraintGroup, SparsityPattern
-from smmp.validate import dense_samples
+from smmp.validate import colliding_pair, dense_samples
 
 UNUSED_SLOT = -1.0  # value of an unused collision slot (an inequality comfortably satisfied)
 
@@ -33,12 +33,16 @@ class CollisionSlots:
     """The ``slots`` most critical collision hinges at one configuration.
 
     ``dofs`` (default: all) are the columns of the Jacobian rows; ``pairs`` (a boolean mask
-    over ``compiled.pair_names``, default: all) selects the pairs that count.
+    over ``compiled.pair_names``, default: all) selects the pairs that count; ``resting``
+    pairs (resting contact) keep no safety distance: their hinge is ``0 − sd``.
     """
 
-    def __init__(self, compiled, d_safe: float, margin: float, slots: int, dofs=None, pairs=None):
+    def __init__(self, compiled, d_safe: float, margin: float, slots: int, dofs=None, pairs=None,
+                 resting: tuple[int, ...] = ()):
         self.c = compiled
         self.d_safe = float(d_safe)
+        self.safe_of_pair = np.full(len(compiled.pair_names), self.d_safe)
+        self.safe_of_pair[list(resting)] = 0.0
         self.reach = float(d_safe + margin)
         self.K = int(slots)
         self.dofs = np.arange(compiled.nq) if dofs is None else np.asarray(dofs, dtype=int)
@@ -54,11 +58,13 @@ class CollisionSlots:
         if self.pairs is not None and len(ids):
             keep = self.pairs[ids]
             d, J = d[keep], J[keep]
+            ids = ids[keep]
         vals = np.full(self.K, UNUSED_SLOT)
         jac = np.zeros((self.K, self.width))
         if len(d):
-            order = np.argsort(d, kind="stable")[: self.K]
-            vals[: len(order)] = self.d_safe - d[order]
+            hinge = self.safe_of_pair[ids] - d
+            order = np.argsort(-hinge, kind="stable")[: self.K]
+            vals[: len(order)] = hinge[order]
             jac[: len(order)] = -J[order][:, self.dofs]
         return vals, jac
 
@@ -123,16 +129,16 @@ def chain_group(akr, T: int, full: Full, waypoints: Sequence[int], weight: float
                            weight=weight)
 
 
-def dense_hits(compiled, W: np.ndarray, resolution: float, pairs=None, edge: float = 0.05) -> list[tuple[int, float]]:
+def dense_hits(compiled, W: np.ndarray, resolution: float, pairs=None, edge: float = 0.05,
+               resting: tuple[int, ...] = ()) -> list[tuple[int, float]]:
     """Segments ``(t, a)`` where the validator's dense samples collide (on ``pairs``, a mask
-    over ``compiled.pair_names``; default all): the median fraction of each colliding run,
-    kept ``edge`` away from the waypoints."""
-    index = {n: k for k, n in enumerate(compiled.pair_names)}
+    over ``compiled.pair_names``; default all; ``resting`` pairs as the validator judges
+    them): the median fraction of each colliding run, kept ``edge`` away from the waypoints."""
     hits: dict[int, list[float]] = {}
     for tf, q in dense_samples(compiled, W, resolution):
-        if tf == 0.0 or not compiled.in_collision(q, 0.0):
+        if tf == 0.0 or colliding_pair(compiled, q, resting) is None:
             continue
-        if pairs is not None and not any(pairs[index[n]] for n in compiled.colliding_pairs(q, 0.0)):
+        if pairs is not None and not any(pairs[k] for k in compiled.colliding_pair_ids(q, 0.0)):
             continue
         t = int(np.ceil(tf)) - 1
         hits.setdefault(t, []).append(tf - t)
