@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping, Sequence
 
 from smmp.errors import SmmpError
+from smmp.taskplan import GroundAction
 
 #: The verbs the motion layer executes.
 VERBS: tuple[str, ...] = ("pick-akr", "place-akr")
@@ -40,8 +41,6 @@ SHORT_SIGNATURES: dict[str, tuple[str, ...]] = {
     "place-akr": ("object", "goal"),
 }
 
-#: A ground PDDL action as a task planner returns it: its name and arguments.
-GroundAction = tuple[str, tuple[str, ...]]
 
 
 @dataclass(frozen=True)

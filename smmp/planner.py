@@ -91,7 +91,8 @@ class Planner:
 
     def task_plan(self) -> TaskPlan:
         """The folder's pinned actions, else the stack's task planner on its problem.pddl
-        with the bundled AKR domain, bound to the scene (computed once per planner)."""
+        with the bundled AKR domain, bound to the scene (computed once per planner; the
+        search itself once per content in the process, ``smmp.taskplan.solve_cached``)."""
         if "_task_plan" not in self.__dict__:
             self.__dict__["_task_plan"] = self._make_task_plan()
         return self.__dict__["_task_plan"]
@@ -102,13 +103,13 @@ class Planner:
             return TaskPlan(tuple(problem.actions), {"source": "pinned", "time_s": 0.0})
         if problem.pddl is None:
             raise SmmpError(f"{problem.scene_file}: pddl: this problem has no PDDL problem file and no pinned actions")
-        from smmp.taskplan import domain_path
+        from smmp.taskplan import domain_path, solve_cached
 
-        planner = self.component("task_planner")
+        choice = self.stack.choices["task_planner"]
         t0 = time.perf_counter()
-        result = planner.solve(domain_path("akr"), problem.pddl)
+        result, cached = solve_cached(self.component("task_planner"), choice.params, domain_path("akr"), problem.pddl)
         elapsed = time.perf_counter() - t0
-        record = {"source": "task_planner", "planner": self.stack.choices["task_planner"].name, "time_s": elapsed,
+        record = {"source": "task_planner", "planner": choice.name, "time_s": elapsed, "cached": cached,
                   "status": result.status, "plan": result.plan_lines(), "search_time_s": result.search_time,
                   "expanded": result.expanded, "generated": result.generated}
         if not result.solved:

@@ -21,8 +21,10 @@ ERROR = "error"
 #: Every status a :class:`TaskPlanResult` may carry.
 STATUSES = (SOLVED, UNSOLVABLE, TIMEOUT, ERROR)
 
-#: One symbolic action: its name and its arguments, e.g. ``("pick-akr", ("robot", "door", "handle", "closed"))``.
-Action = tuple[str, tuple[str, ...]]
+#: A ground PDDL action as a planner returns it: its name and arguments, e.g.
+#: ``("pick-akr", ("robot", "door", "handle", "closed"))``. The motion layer binds it to an
+#: :class:`smmp.binding.Action`, the one action type from the task plan to the result.
+GroundAction = tuple[str, tuple[str, ...]]
 
 
 @dataclass(frozen=True)
@@ -49,7 +51,7 @@ class TaskPlanResult:
     """
 
     status: str
-    actions: tuple[Action, ...] = ()
+    actions: tuple[GroundAction, ...] = ()
     engine: str = ""
     search_time: float | None = None
     total_time: float = 0.0
@@ -147,3 +149,35 @@ def domain_path(name: str) -> Path:
         known = ", ".join(sorted(p.stem for p in domains_dir().glob("*.pddl")))
         raise SmmpError(f"domain {name!r}: no such bundled domain; known: {known}")
     return path
+
+
+# -- identical inputs, one search ---------------------------------------------------------
+
+_CACHE: dict[str, TaskPlanResult] = {}
+
+
+def plan_key(domain_path: str | Path, problem_path: str | Path, planner: str, params: Any) -> str:
+    """Content address of a task-planning call: the domain's and the problem's bytes and the
+    planner's name and parameters (``repr`` of the resolved choice)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for part in (Path(domain_path).read_bytes(), Path(problem_path).read_bytes(), planner.encode(),
+                 repr(sorted(dict(params).items())).encode()):
+        h.update(len(part).to_bytes(8, "little") + part)
+    return h.hexdigest()
+
+
+def solve_cached(planner: TaskPlanner, params: Any, domain_path: str | Path, problem_path: str | Path,
+                 timeout: float | None = None) -> tuple[TaskPlanResult, bool]:
+    """``planner.solve`` once per content (:func:`plan_key`) in this process; returns the
+    result and whether it came from the cache. Only solved results are kept: a timeout may
+    go otherwise next time. The same PDDL gives the same plan, so a benchmark's trials (and
+    a worker's) search once; the plan is still bound to the scene on every use."""
+    key = plan_key(domain_path, problem_path, planner.name, params)
+    if key in _CACHE:
+        return _CACHE[key], True
+    result = planner.solve(domain_path, problem_path, timeout=timeout)
+    if result.solved:
+        _CACHE[key] = result
+    return result, False

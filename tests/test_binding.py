@@ -71,3 +71,18 @@ def test_problem_folders_plan_and_bind_to_their_scene(name, obj):
     assert task.solved and task.record["source"] == "task_planner"
     assert list(task.actions) == [Action("pick-akr", obj, "handle"), Action("place-akr", obj, "opened")]
     assert task.actions[0].source[1][1] == obj  # the ground action it came from
+
+
+def test_identical_task_planning_inputs_search_once():
+    """Two planners on the same problem and planner configuration: one search, the same plan."""
+    from smmp.planner import Planner
+    from smmp.taskplan import plan_key
+
+    first, second = Planner("kitchen_drawer").task_plan(), Planner("kitchen_drawer").task_plan()
+    assert second.record["cached"] and second.actions == first.actions
+    assert second.record["plan"] == first.record["plan"]
+    p = Planner("kitchen_drawer").problem.pddl
+    from smmp.taskplan import domain_path
+
+    assert plan_key(domain_path("akr"), p, "fast-downward", {"alias": "lama-first"}) != plan_key(
+        domain_path("akr"), p, "fast-downward", {"alias": "seq-opt-lmcut"})
