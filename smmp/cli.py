@@ -11,7 +11,7 @@ from smmp.errors import SmmpError
 
 #: Sub-command modules, in the order ``smmp --help`` lists them. Each defines
 #: ``register(subparsers)`` which adds its parser and sets ``func(args) -> int``.
-COMMANDS = ("compare", "export", "plan", "plugins", "show", "task", "task_bench")
+COMMANDS = ("compare", "export", "generate", "plan", "plugins", "show", "task", "task_bench")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -40,6 +40,12 @@ def smmp_methods() -> list:
     """Return :class:`smmp.components.Method` objects: named stacks of components."""
 
 
+@hookspec
+def smmp_scene_families() -> list:
+    """Return :class:`smmp.families.SceneFamily` objects: seeded scene generators for
+    ``smmp generate`` and ``smmp compare --problems generated:FAMILY:N``."""
+
+
 #: hook name -> component kind it provides
 COMPONENT_HOOKS: dict[str, str] = {
     "smmp_task_planners": "task_planner",

@@ -6,13 +6,16 @@ The core never imports a plugin by name; everything arrives through pluggy.
 from __future__ import annotations
 
 import functools
-from typing import Iterable
+from typing import TYPE_CHECKING, Iterable
 
 import pluggy
 
 from smmp import hookspecs
 from smmp.components import KINDS, Choice, Component, Method, with_plugin
 from smmp.errors import SmmpError
+
+if TYPE_CHECKING:  # types only
+    from smmp.families import SceneFamily
 
 
 class Registry:
@@ -22,6 +25,7 @@ class Registry:
         self.pm = pm
         self.components: dict[str, dict[str, Component]] = {k: {} for k in KINDS}
         self.methods: dict[str, Method] = {}
+        self.families: dict = {}  # name -> smmp.families.SceneFamily
         for hook_name, kind in hookspecs.COMPONENT_HOOKS.items():
             for plugin_name, items in self._call(hook_name):
                 for comp in items:
@@ -33,6 +37,9 @@ class Registry:
         for plugin_name, items in self._call("smmp_methods"):
             for method in items:
                 self._add(self.methods, with_plugin(method, plugin_name), plugin_name)
+        for plugin_name, items in self._call("smmp_scene_families"):
+            for family in items:
+                self._add(self.families, with_plugin(family, plugin_name), plugin_name)
 
     def _call(self, hook_name: str) -> Iterable[tuple[str, list]]:
         hook = getattr(self.pm.hook, hook_name)
@@ -60,6 +67,13 @@ class Registry:
             prefix = f"{where}: " if where else ""
             raise SmmpError(f"{prefix}unknown method {name!r}; allowed: {allowed}")
         return self.methods[name]
+
+    def family(self, name: str, where: str = "") -> "SceneFamily":
+        if name not in self.families:
+            allowed = ", ".join(sorted(self.families)) or "(none installed)"
+            prefix = f"{where}: " if where else ""
+            raise SmmpError(f"{prefix}unknown scene family {name!r}; allowed: {allowed}")
+        return self.families[name]
 
     def create(self, kind: str, choice: Choice, where: str = ""):
         """Instantiate the component ``choice`` names, with validated parameters."""

@@ -15,8 +15,8 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def listing() -> dict:
-    reg = default_registry()
+def listing(reg=None) -> dict:
+    reg = reg or default_registry()
     comps = []
     for kind in KINDS:
         for comp in sorted(reg.components[kind].values(), key=lambda c: c.name):
@@ -31,7 +31,9 @@ def listing() -> dict:
         "stack": {k: {"name": c.name, "params": {n: _plain(v) for n, v in c.params.items()}}
                   for k, c in m.choices.items()},
     } for m in sorted(reg.methods.values(), key=lambda m: m.name)]
-    return {"components": comps, "methods": methods}
+    families = [{"name": f.name, "plugin": f.plugin, "summary": f.summary}
+                for f in sorted(reg.families.values(), key=lambda f: f.name)]
+    return {"components": comps, "methods": methods, "families": families}
 
 
 def _plain(value):
@@ -53,6 +55,8 @@ def run(args) -> int:
         parts = ", ".join(f"{k}={c['name']}" for k, c in m["stack"].items())
         print(f"{'method':<15} {m['name']:<20} [{m['plugin']}]  {m['summary']}")
         print(f"{'':<17}{parts}")
-    if not data["components"] and not data["methods"]:
+    for f in data["families"]:
+        print(f"{'scene_family':<15} {f['name']:<20} [{f['plugin']}]  {f['summary']}")
+    if not data["components"] and not data["methods"] and not data["families"]:
         print("no plugins installed")
     return 0
