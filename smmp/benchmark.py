@@ -192,5 +192,33 @@ def format_table(summary: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def summarise_families(rows: list[dict], family_of: dict[str, str]) -> list[dict]:
+    """One row per (scene family, method) over the generated scenes ``family_of`` names
+    (problem name -> family): scenes, successes, median planning time, failure kinds."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        if r["problem"] in family_of:
+            groups.setdefault((family_of[r["problem"]], r["method"]), []).append(r)
+    out = []
+    for (family, method), rs in sorted(groups.items()):
+        kinds: dict[str, int] = {}
+        for r in rs:
+            if not r["success"]:
+                kinds[r.get("failure_kind") or "unknown"] = kinds.get(r.get("failure_kind") or "unknown", 0) + 1
+        out.append({"family": family, "method": method, "scenes": len({r["problem"] for r in rs}),
+                    "successes": sum(bool(r["success"]) for r in rs), "trials": len(rs),
+                    "time_median_s": _median([r["planning_time_s"] for r in rs]),
+                    "failures": ", ".join(f"{k} x{v}" for k, v in sorted(kinds.items(), key=lambda kv: (-kv[1], kv[0])))})
+    return out
+
+
+def format_family_table(summary: list[dict]) -> str:
+    lines = ["| family | method | scenes | success | time median (s) | failures |", "|---|---|---|---|---|---|"]
+    for s in summary:
+        lines.append(f"| {s['family']} | {s['method']} | {s['scenes']} | {100 * s['successes'] / s['trials']:.0f}% "
+                     f"({s['successes']}/{s['trials']}) | {s['time_median_s']:.2f} | {s['failures']} |")
+    return "\n".join(lines)
+
+
 def stderr_progress(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)

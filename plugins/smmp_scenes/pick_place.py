@@ -56,9 +56,9 @@ def pick_place(rng: np.random.Generator) -> SceneDraft:
         g = {"link": "body", "xyz": [0.0, 0.0, mm(height - PALM_CLEAR)], "rpy": [rad(math.pi), 0.0, 0.0]}
     else:  # approach along the object's +x, fingers closing horizontally; palm bottom >= 6 cm above the table
         g = {"link": "body", "xyz": [0.0, 0.0, mm(max(0.09, 0.55 * height))], "rpy": [0.0, rad(math.pi / 2), 0.0]}
-    urdf = robot_urdf("item", f"Generated rigid {shape} ({size_text}). Frame `body`: the centre of its bottom face, "
+    urdf = robot_urdf(shape, f"Generated rigid {shape} ({size_text}). Frame `body`: the centre of its bottom face, "
                               "z up.", [link("body", [geom])])
-    obj = {"kind": "rigid", "urdf": "objects/item.urdf", "root": "floating",
+    obj = {"kind": "rigid", "urdf": f"objects/{shape}.urdf", "root": "floating",
            **Frame().pose((start_xy[0], start_xy[1], size_a[2]), yaw_start),
            "grasps": {grasp: g},
            "goals": {"on_table_b": {"link": "body", **Frame().pose((goal_xy[0], goal_xy[1], size_b[2]), yaw_goal),
@@ -75,15 +75,15 @@ def pick_place(rng: np.random.Generator) -> SceneDraft:
     mid = (xb - size_b[0] / 2 + size_a[0] / 2) / 2
     start = Frame().region((mid - 0.5, mid + 0.5), (-2.5, -2.0), 0.0, 0.5, arena)
     scene = {"description": f"Carry a {shape} ({size_text}) from table_a to table_b, grasped from the {grasp}",
-             "robot": ROBOT, "arena": arena, "start": start, "obstacles": obstacles, "objects": {"item": obj}}
-    pddl = ("; Task layer of a generated scene in the AKR domain (domains/akr.pddl): carry the item from\n"
-            "; table_a to table_b. Names match scene.toml: object item, grasp "
-            f"{grasp}, goal on_table_b\n; (on_table_a is the item's initial placement; it is not a motion goal).\n"
-            "(define (problem pick-place)\n  (:domain akr)\n  (:objects\n    robot - akr\n    item - rigid\n"
+             "robot": ROBOT, "arena": arena, "start": start, "obstacles": obstacles, "objects": {shape: obj}}
+    pddl = (f"; Task layer of a generated scene in the AKR domain (domains/akr.pddl): carry the {shape} from\n"
+            f"; table_a to table_b. Names match scene.toml: object {shape}, grasp "
+            f"{grasp}, goal on_table_b\n; (on_table_a is the object's initial placement; it is not a motion goal).\n"
+            f"(define (problem pick-place)\n  (:domain akr)\n  (:objects\n    robot - akr\n    {shape} - rigid\n"
             f"    {grasp} - grasp\n    on_table_a on_table_b - state)\n  (:init\n    (hand-empty robot)\n"
-            f"    (grasp-of {grasp} item)\n    (in-state item on_table_a)\n    (allowed item on_table_b)\n"
+            f"    (grasp-of {grasp} {shape})\n    (in-state {shape} on_table_a)\n    (allowed {shape} on_table_b)\n"
             "    (placement on_table_a)\n    (placement on_table_b)\n    (occupied on_table_a)\n"
-            "    (reachable on_table_a)\n    (reachable on_table_b))\n  (:goal (in-state item on_table_b)))\n")
+            f"    (reachable on_table_a)\n    (reachable on_table_b))\n  (:goal (in-state {shape} on_table_b)))\n")
     rows = [("object", f"{shape}, {size_text}", "box (sides U(0.04, 0.07)) or cylinder (radius U(0.02, 0.035)); "
                                                 "height U(0.10, 0.20) (top grasp) or U(0.12, 0.20) (side)"),
             ("grasp", grasp, "top or side"),
@@ -94,6 +94,6 @@ def pick_place(rng: np.random.Generator) -> SceneDraft:
              "0.15 m in from the ends, 0.1-0.2 m from the robot's edge; yaw pi/2 (side) or U(-pi, pi) (top)"),
             ("goal on table_b", f"({goal_xy[0]:.3f}, {goal_xy[1]:.3f}), yaw {yaw_goal:.4f}, bottom on the top (0 gap)",
              "as the start")]
-    return SceneDraft(scene, {"objects/item.urdf": urdf, "problem.pddl": pddl},
+    return SceneDraft(scene, {f"objects/{shape}.urdf": urdf, "problem.pddl": pddl},
                       readme_table(f"A {shape} carried from table_a ({size_a[2]:.2f} m) to table_b "
                                    f"({size_b[2]:.2f} m), grasped from the {grasp}.", rows))

@@ -21,7 +21,9 @@ def register(sub) -> None:
                                    "every finished trial is kept in OUT/trials.jsonl and a re-run resumes. "
                                    "Prints a table and writes OUT/summary.csv, OUT/summary.md and plots.")
     p.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS),
-                   help="comma-separated problem folders or names (current folder, $SMMP_PROBLEMS, shipped; default: %(default)s)")
+                   help="comma-separated problem folders or names (current folder, $SMMP_PROBLEMS, shipped) and "
+                        "generated:FAMILY:N (N scenes of a scene family, seeds 0..N-1, written to OUT/problems/ "
+                        "and planned once each; default: %(default)s)")
     p.add_argument("--methods", default=None,
                    help="comma-separated method names (default: every registered method)")
     p.add_argument("--stack", action="append", default=[], metavar="FILE",
@@ -40,6 +42,29 @@ def resolve_problem(name: str) -> str:
     from smmp.locate import find_problem
 
     return str(find_problem(name, what="--problems").resolve())
+
+
+GENERATED = "generated:"
+
+
+def generated_problems(spec: str, out: Path, registry) -> tuple[str, list[str]]:
+    """``generated:FAMILY:N``: the family's scenes of seeds 0..N-1 as folders
+    ``OUT/problems/FAMILY-seed-K`` (a folder already there is reused, so a resumed run plans
+    the same scenes). Returns the family name and the folders."""
+    from smmp.commands.generate import folder_name
+    from smmp.families import generate
+
+    parts = spec.split(":")
+    if len(parts) != 3 or not parts[2].isdigit() or int(parts[2]) < 1:
+        raise SmmpError(f"--problems {spec!r}: expected generated:FAMILY:N with N a positive number of scenes")
+    family = registry.family(parts[1], f"--problems {spec}")
+    folders = []
+    for seed in range(int(parts[2])):
+        folder = out / "problems" / folder_name(family.name, seed)
+        if not (folder / "scene.toml").is_file():
+            generate(family, seed, folder)
+        folders.append(str(folder.resolve()))
+    return family.name, folders
 
 
 def stack_specs(args, registry) -> dict[str, dict]:
@@ -82,13 +107,21 @@ def run(args) -> int:
         raise SmmpError(f"--jobs: must be at least 1, got {args.jobs}")
     registry = default_registry()
     specs = stack_specs(args, registry)
-    problems = [resolve_problem(p.strip()) for p in args.problems.split(",") if p.strip()]
+    out = Path(args.out)
+    problems, family_of = [], {}  # family_of: generated problem name -> its family
+    for ref in filter(None, (p.strip() for p in args.problems.split(","))):
+        if ref.startswith(GENERATED):
+            family, folders = generated_problems(ref, out, registry)
+            family_of.update({Path(f).name: family for f in folders})
+            problems += folders
+        else:
+            problems.append(resolve_problem(ref))
     from smmp.problem import load_problem
 
     for p in problems:
         load_problem(p)  # fail fast on a bad folder
-    trials = [Trial(p, name, args.seed + i) for p in problems for name in specs for i in range(args.trials)]
-    out = Path(args.out)
+    trials = [Trial(p, name, args.seed + i) for p in problems for name in specs
+              for i in range(1 if Path(p).name in family_of else args.trials)]
     run_benchmark(trials, specs, out, jobs=args.jobs, time_budget=args.time_budget, progress=stderr_progress)
     wanted = {t.key for t in trials}
     rows = [r for r in load_rows(out) if (r["problem"], r["method"], int(r["seed"])) in wanted]
@@ -100,6 +133,13 @@ def run(args) -> int:
         w = csv.DictWriter(fh, fieldnames=list(summary[0].keys()))
         w.writeheader()
         w.writerows(summary)
+    if family_of:
+        from smmp.benchmark import format_family_table, summarise_families
+
+        families = format_family_table(summarise_families(rows, family_of))
+        print()
+        print(families)
+        (out / "families.md").write_text(families + "\n")
     figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
-    print(f"results in {out}/ (trials.jsonl, summary.csv, summary.md, {', '.join(p.name for p in figs)})")
+    print(f"results in {out}/ (trials.jsonl, summary.csv, summary.md, {'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})")
     return 0
