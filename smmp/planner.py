@@ -22,6 +22,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.actions import ActionProblem, PlanningSettings, apply_action, build_action_problem
 from smmp.binding import Action, bind_plan
 from smmp.errors import SmmpError
@@ -91,7 +92,8 @@ class Planner:
 
     def task_plan(self) -> TaskPlan:
         """The folder's pinned actions, else the stack's task planner on its problem.pddl
-        with the bundled AKR domain, bound to the scene (computed once per planner)."""
+        with the bundled AKR domain, bound to the scene (computed once per planner; the
+        search itself once per content in the process, ``smmp.taskplan.solve_cached``)."""
         if "_task_plan" not in self.__dict__:
             self.__dict__["_task_plan"] = self._make_task_plan()
         return self.__dict__["_task_plan"]
@@ -102,13 +104,13 @@ class Planner:
             return TaskPlan(tuple(problem.actions), {"source": "pinned", "time_s": 0.0})
         if problem.pddl is None:
             raise SmmpError(f"{problem.scene_file}: pddl: this problem has no PDDL problem file and no pinned actions")
-        from smmp.taskplan import domain_path
+        from smmp.taskplan import domain_path, solve_cached
 
-        planner = self.component("task_planner")
+        choice = self.stack.choices["task_planner"]
         t0 = time.perf_counter()
-        result = planner.solve(domain_path("akr"), problem.pddl)
+        result, cached = solve_cached(self.component("task_planner"), choice.params, domain_path("akr"), problem.pddl)
         elapsed = time.perf_counter() - t0
-        record = {"source": "task_planner", "planner": self.stack.choices["task_planner"].name, "time_s": elapsed,
+        record = {"source": "task_planner", "planner": choice.name, "time_s": elapsed, "cached": cached,
                   "status": result.status, "plan": result.plan_lines(), "search_time_s": result.search_time,
                   "expanded": result.expanded, "generated": result.generated}
         if not result.solved:
@@ -120,9 +122,9 @@ class Planner:
         return sample_start(self.problem, np.random.default_rng(seed))
 
     def check_start(self, start, where: str = "start") -> tuple[float, float, float]:
-        """``start`` as (x, y, yaw) if it is three finite numbers, inside the arena, with the
-        robot (arm at home) touching nothing; else one :class:`SmmpError` line saying why
-        (naming what the robot would collide with)."""
+        """``start`` as (x, y, yaw), the yaw wrapped into (−π, π], if it is three finite
+        numbers, inside the arena, with the robot (arm at home) touching nothing; else one
+        :class:`SmmpError` line saying why (naming what the robot would collide with)."""
         try:
             pose = tuple(float(v) for v in start)
         except (TypeError, ValueError):
@@ -144,7 +146,7 @@ class Planner:
             more = f" (and {len(pairs) - 1} more pair(s))" if len(pairs) > 1 else ""
             raise SmmpError(f"{where}: the robot at ({pose[0]:g}, {pose[1]:g}, {pose[2]:g}) collides: {a} "
                             f"with {b}{more}")
-        return pose
+        return pose[0], pose[1], angles.wrap(pose[2])
 
     def initial_world(self, start: tuple[float, float, float] | None = None, seed: int = 0) -> WorldState:
         """The world before the first action, the robot at ``start`` (default: sampled)."""

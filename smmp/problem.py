@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.binding import Action, bind_action, parse_pinned
 from smmp.errors import SmmpError
 from smmp.kinematics.compile import check_meshes
@@ -60,14 +61,16 @@ class Region:
     goal: str | None = None
 
     def contains(self, x: float, y: float, yaw: float | None = None) -> bool:
+        """Inside the rectangle, and (when given) ``yaw`` in the interval modulo 2π."""
         ok = self.x[0] <= x <= self.x[1] and self.y[0] <= y <= self.y[1]
         if yaw is not None:
-            ok = ok and self.yaw[0] <= yaw <= self.yaw[1]
+            ok = ok and angles.within(yaw, *self.yaw)
         return ok
 
     def sample(self, rng: np.random.Generator) -> tuple[float, float, float]:
-        """One uniform (x, y, yaw); collision rejection is the caller's job."""
-        return (float(rng.uniform(*self.x)), float(rng.uniform(*self.y)), float(rng.uniform(*self.yaw)))
+        """One uniform (x, y, yaw), the yaw wrapped into (−π, π]; collision rejection is the
+        caller's job."""
+        return (float(rng.uniform(*self.x)), float(rng.uniform(*self.y)), angles.wrap(rng.uniform(*self.yaw)))
 
     @property
     def center(self) -> tuple[float, float, float]:
@@ -124,6 +127,7 @@ class Goal:
     pose: np.ndarray | None = None
     position_only: bool = True
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE
+    support: str | None = None  # pose goals: the obstacle or object the placed object rests on
 
     @property
     def kind(self) -> str:
@@ -185,7 +189,7 @@ class Problem:
 TOP_KEYS = ("name", "description", "robot", "arena", "start", "obstacles", "objects", "pddl", "actions")
 OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions")
 GRASP_KEYS = ("link", "xyz", "rpy")
-GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance")
+GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance", "support")
 REGION_KEYS = ("x", "y", "yaw", "goal")
 
 
@@ -309,6 +313,7 @@ class _Loader:
             if n in obstacles:
                 self.fail(f"objects.{n}", f"name '{n}' is already used by obstacles.{n}; names must be unique")
             objects[n] = self.scene_object(n, t, arena)
+        self.check_supports(obstacles, objects)
 
         if "pddl" in data:
             pddl = self.inside_folder(data["pddl"], "pddl", "PDDL problem file")
@@ -332,6 +337,16 @@ class _Loader:
         if cells > MAX_GRID_CELLS:
             self.fail("arena", f"{cells} occupancy-grid cells of {GRID_RESOLUTION:g} m; at most {MAX_GRID_CELLS} "
                                f"(about {math.sqrt(MAX_GRID_CELLS) * GRID_RESOLUTION:.0f} m a side, docs/limits.md)")
+
+    def check_supports(self, obstacles: dict, objects: dict) -> None:
+        """A goal's ``support`` names an obstacle or another object."""
+        for name, obj in objects.items():
+            for goal in obj.goals.values():
+                if goal.support is not None and (goal.support == name or
+                                                 goal.support not in obstacles and goal.support not in objects):
+                    known = ", ".join([*obstacles, *(o for o in objects if o != name)]) or "none"
+                    self.fail(f"objects.{name}.goals.{goal.name}.support",
+                              f"no obstacle or other object '{goal.support}' (known: {known})")
 
     def region(self, v, fld: str, arena: Arena, goals) -> Region:
         t = self.table(v, fld, REGION_KEYS if goals is not None else REGION_KEYS[:3], required=("x", "y"))
@@ -438,7 +453,7 @@ class _Loader:
         if ("joints" in t) == ("xyz" in t):
             self.fail(fld, "give either joints = {joint = value} (a joint goal) or xyz [+ rpy] (a pose goal)")
         if "joints" in t:
-            for k in ("link", "rpy", "angle_tolerance"):
+            for k in ("link", "rpy", "angle_tolerance", "support"):
                 if k in t:
                     self.fail(f"{fld}.{k}", "only for pose goals (this goal has joints)")
             joints = self.joint_values(t["joints"], f"{fld}.joints", tree, rel)
@@ -451,8 +466,9 @@ class _Loader:
         ang = self.number(t.get("angle_tolerance", DEFAULT_ANGLE_TOLERANCE), f"{fld}.angle_tolerance", positive=True)
         if "angle_tolerance" in t and "rpy" not in t:
             self.fail(f"{fld}.angle_tolerance", "needs rpy (without rpy the goal is position only)")
+        support = self.string(t["support"], f"{fld}.support") if "support" in t else None
         return Goal(name, tolerance=tol, link=link, pose=self.pose(t, fld), position_only="rpy" not in t,
-                    angle_tolerance=ang)
+                    angle_tolerance=ang, support=support)
 
     def actions(self, v, objects: dict[str, SceneObject]) -> tuple[Action, ...]:
         if not isinstance(v, list):

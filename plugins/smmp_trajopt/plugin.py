@@ -45,6 +45,8 @@ def params() -> tuple[Param, ...]:
         Param("time_limit", "float", d.time_limit, "seconds per SQP solve (the action's time budget caps it)", min=0, min_open=True),
         Param("retries", "int", d.retries, "attempts per action, later ones from a perturbed initialisation (authors: 5)", min=1, max=MAX_ATTEMPTS),
         Param("retry_perturbation", "float", d.retry_perturbation, "amplitude of a retry's smooth random bump (m, rad)", min=0),
+        Param("structured_retries", "bool", d.structured_retries,
+              "attempts 2 and 3 turn the base yaw and the arm late / early before random bumps"),
         Param("refine_passes", "int", d.refine_passes, "re-solves after adding samples where the dense check collides", min=0, max=MAX_ATTEMPTS),
         Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance", min=0, min_open=True),
         Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)", min=0, min_open=True),
