@@ -93,15 +93,18 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
         dq *= min(1.0, settings.step_limit / max(1e-12, np.max(np.abs(dq))))
         q[mask] = np.clip(q[mask] + dq, lo[mask], hi[mask])
-    if collision_margin is not None and not _clear(akr, q, collision_margin, margins):
+    if collision_margin is not None and not _clear(akr, q, collision_margin, margins, bool(resting)):
         return q, False
     return q, _converged(akr, q, tight, settings)
 
 
-def _clear(akr, q, margin: float, margins: np.ndarray) -> bool:
-    """Every pair at least its own margin away (``margins``: per pair, at most ``margin``)."""
+def _clear(akr, q, margin: float, margins: np.ndarray, relaxed: bool) -> bool:
+    """Every pair at least its own margin away (``margins``: per pair, at most ``margin``;
+    without ``relaxed`` pairs, all equal to it: coal's own margin test decides)."""
     if not akr.compiled.in_collision(q, margin):
         return True
+    if not relaxed:
+        return False
     res = close_pairs(akr.compiled, q, margin)
     return not np.any(res.distance < margins[res.pair_ids])
 
