@@ -29,8 +29,8 @@ def imported_modules(folder: Path) -> dict[Path, set[str]]:
 
 
 def test_the_plugins_are_found():
-    assert {"smmp_trajopt", "smmp_baselines", "smmp_ompl", "smmp_refine", "smmp_initialisers",
-            "smmp_taskplan", "smmp_methods"} <= set(PLUGINS)
+    assert {"smmp_trajopt", "smmp_baselines", "smmp_ompl", "smmp_keyconfigs", "smmp_initialisers",
+            "smmp_taskplan", "smmp_stacks", "smmp_scenes"} <= set(PLUGINS)
 
 
 def test_the_core_imports_no_plugin():

@@ -8,8 +8,8 @@ from smmp.goals import goal_reached
 from smmp.motion import Deadline
 from smmp.orchestrator import action_request
 from smmp.planner import Planner
-from smmp_refine.nearest import NearestGoal
-from smmp_refine.window import WindowRefiner, downsample, travel
+from smmp_keyconfigs.nearest import NearestGoal
+from smmp_keyconfigs.window import WindowRefiner, downsample, travel
 
 
 def test_downsample_keeps_members_nearest_the_centroids():

@@ -4,8 +4,8 @@ from smmp.components import Component, Param
 from smmp.hookspecs import hookimpl
 from smmp.limits import MAX_ATTEMPTS, MAX_TRIES
 
-from smmp_refine.nearest import NearestGoal
-from smmp_refine.window import WindowRefiner
+from smmp_keyconfigs.nearest import NearestGoal
+from smmp_keyconfigs.window import WindowRefiner
 
 
 @hookimpl
