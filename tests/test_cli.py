@@ -44,3 +44,20 @@ def test_bad_stack_file_names_file_and_line(tmp_path):
     status, _, err = run_cli("plan", "door_corridor", "--stack", str(bad))
     assert status == 2
     assert str(bad) in err and "invalid TOML" in err and err.count("\n") == 1
+
+
+def test_compare_methods_none_runs_only_the_stack_files_and_a_clashing_name_is_refused(tmp_path):
+    from smmp.cli import build_parser
+    from smmp.commands.compare import stack_specs
+    from smmp.errors import SmmpError
+    from smmp.registry import default_registry
+
+    mine = tmp_path / "mine.toml"
+    mine.write_text('method = "akr"\n[motion_backend]\nretries = 3\n')
+    args = build_parser().parse_args(["compare", "--methods", "none", "--stack", str(mine)])
+    assert list(stack_specs(args, default_registry())) == ["mine"]
+    clash = tmp_path / "akr.toml"
+    clash.write_text('method = "akr"\n')
+    args = build_parser().parse_args(["compare", "--stack", str(clash)])
+    with pytest.raises(SmmpError, match="'akr' is a registered method's; rename the file"):
+        stack_specs(args, default_registry())

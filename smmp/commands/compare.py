@@ -26,7 +26,7 @@ def register(sub) -> None:
                         "generated:FAMILY:N (N scenes of a scene family, seeds 0..N-1, written to OUT/problems/ "
                         "and planned once each; default: %(default)s)")
     p.add_argument("--methods", default=None,
-                   help="comma-separated method names (default: every registered method)")
+                   help="comma-separated method names (default: every registered method; 'none': only the --stack files)")
     p.add_argument("--stack", action="append", default=[], metavar="FILE",
                    help="add a stack file as a method (repeatable); named after the file")
     p.add_argument("--vary", action="append", default=[], metavar="KIND=A,B",
@@ -73,13 +73,19 @@ def stack_specs(args, registry) -> dict[str, dict]:
     from smmp.stack import read_stack_toml, stack_from_dict
 
     specs: dict[str, dict] = {}
-    methods = args.methods.split(",") if args.methods else sorted(registry.methods)
+    if args.methods is not None and args.methods.strip() == "none":
+        methods = []  # only the --stack files
+    else:
+        methods = args.methods.split(",") if args.methods else sorted(registry.methods)
     base = []
     for m in filter(None, (m.strip() for m in methods)):
         registry.method(m, "--methods")
         base.append((m, {"method": m}, f"method {m}"))
     for f in args.stack:
         path = Path(f)
+        if path.stem in registry.methods:
+            raise SmmpError(f"--stack {f}: its name {path.stem!r} is a registered method's; rename the file "
+                            f"(e.g. {path.stem}-mine.toml) so the table can tell them apart")
         base.append((path.stem, read_stack_toml(path), str(path)))
     if not base:
         raise SmmpError("no methods to compare: install a plugin providing methods, or pass --stack FILE")
