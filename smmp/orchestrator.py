@@ -1,8 +1,9 @@
-"""Plans a problem: task plan, then for each action goal selection, motion, validation.
+"""Plans a task plan's actions in order: for each, goal selection, motion, validation.
 
-The orchestrator only wires components (chosen by a :class:`~smmp.stack.Stack`); every
-algorithm lives behind a plugin interface. Sequential semantics: the first failing
-action ends the plan, and its reason is the plan's reason.
+:class:`smmp.Planner` calls it with the stack's components; every algorithm lives behind a
+plugin interface. Sequential semantics: the first failing action (after its goal
+fall-backs and backtracking) ends the plan, and its reason is the plan's reason. Here too
+live the records a plan leaves: :class:`StepRecord` per action, :class:`PlanResult`.
 """
 
 from __future__ import annotations
