@@ -79,6 +79,7 @@ class Planner:
         else:
             self.stack = method_stack(self.registry, method or DEFAULT_METHOD)
         self.settings = settings or PlanningSettings()
+        self._task_plan: TaskPlan | None = None
 
     # -- what the plan is made of ------------------------------------------------------
     @cached_property
@@ -94,9 +95,9 @@ class Planner:
         """The folder's pinned actions, else the stack's task planner on its problem.pddl
         with the bundled AKR domain, bound to the scene (computed once per planner; the
         search itself once per content in the process, ``smmp.taskplan.solve_cached``)."""
-        if "_task_plan" not in self.__dict__:
-            self.__dict__["_task_plan"] = self._make_task_plan()
-        return self.__dict__["_task_plan"]
+        if self._task_plan is None:
+            self._task_plan = self._make_task_plan()
+        return self._task_plan
 
     def _make_task_plan(self) -> TaskPlan:
         problem = self.problem
