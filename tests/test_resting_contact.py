@@ -62,3 +62,12 @@ def test_a_support_must_be_another_obstacle_or_object(tmp_path, support):
     scene.write_text(scene.read_text().replace('support = "table_b"', f'support = "{support}"'))
     with pytest.raises(SmmpError, match=r"objects\.box\.goals\.on_table_b\.support: no obstacle or other object"):
         load_problem(folder)
+
+
+def test_the_shipped_rigid_pick_place_plans_from_its_pddl():
+    """The smallest scene to copy: task-planned (no pinned actions), placed on its support."""
+    planner = Planner("rigid_pick_place")
+    assert planner.problem.actions is None and planner.task_plan().record["source"] == "task_planner"
+    result = planner.plan(seed=0)
+    assert result.success, result.failure_reason
+    assert [str(s.action) for s in result.steps] == ["pick-akr(box, top)", "place-akr(box, on_table_b)"]
