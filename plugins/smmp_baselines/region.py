@@ -79,7 +79,7 @@ class RegionGoal:
             tries += 1
             q0 = self.seed(request, rng)
             q, ok = solve_ik(akr, problem.goal, q0, IKSettings(), active=active,
-                             collision_margin=self.collision_margin)
+                             collision_margin=self.collision_margin, resting=problem.resting_pairs)
             if not ok:
                 continue
             x, y = q[akr.base_dofs[0]], q[akr.base_dofs[1]]
