@@ -7,6 +7,7 @@ finished trial on disk (resumable), prints the table and writes CSV, Markdown an
 from __future__ import annotations
 
 import csv
+import os
 import io
 from pathlib import Path
 
@@ -14,6 +15,7 @@ from smmp.errors import SmmpError
 
 DEFAULT_PROBLEMS = ("door_corridor", "kitchen_drawer")
 DEFAULT_TRIALS = 5
+DEFAULT_JOBS = os.cpu_count() or 1  # trials are single-threaded: one per core
 
 
 def register(sub) -> None:
@@ -34,7 +36,8 @@ def register(sub) -> None:
     p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help="seeded starts per problem (default %(default)s)")
     p.add_argument("--seed", type=int, default=0, help="first seed (trial i uses seed + i)")
     p.add_argument("--time-budget", type=float, default=None, help="seconds per action")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--jobs", type=int, default=DEFAULT_JOBS,
+                   help="worker processes, one trial each at a time (default: the machine's cores, %(default)s)")
     p.add_argument("--out", default="results/compare", help="output folder (default %(default)s)")
     p.set_defaults(func=run)
 
