@@ -223,6 +223,16 @@ def _p90(xs):
     return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
 
 
+def _failure_kinds(rows: list[dict]) -> dict[str, int]:
+    """How many of ``rows`` failed with each ``failure_kind`` (in order of first appearance)."""
+    kinds: dict[str, int] = {}
+    for r in rows:
+        if not r["success"]:
+            key = r.get("failure_kind") or "unknown"
+            kinds[key] = kinds.get(key, 0) + 1
+    return kinds
+
+
 def summarise(rows: list[dict]) -> list[dict]:
     """One row per (problem, method): success rate and medians (efforts over successes)."""
     groups: dict[tuple[str, str], list[dict]] = {}
@@ -232,11 +242,7 @@ def summarise(rows: list[dict]) -> list[dict]:
     for (problem, method), rs in groups.items():
         ok = [r for r in rs if r["success"]]
         times = [r["planning_time_s"] for r in rs]
-        reasons: dict[str, int] = {}
-        for r in rs:
-            if not r["success"]:
-                key = r.get("failure_kind") or "unknown"
-                reasons[key] = reasons.get(key, 0) + 1
+        reasons = _failure_kinds(rs)
         out.append({
             "problem": problem, "method": method, "trials": len(rs), "successes": len(ok),
             "success_rate": len(ok) / len(rs),
@@ -268,10 +274,7 @@ def summarise_families(rows: list[dict], family_of: dict[str, str]) -> list[dict
             groups.setdefault((family_of[r["problem"]], r["method"]), []).append(r)
     out = []
     for (family, method), rs in sorted(groups.items()):
-        kinds: dict[str, int] = {}
-        for r in rs:
-            if not r["success"]:
-                kinds[r.get("failure_kind") or "unknown"] = kinds.get(r.get("failure_kind") or "unknown", 0) + 1
+        kinds = _failure_kinds(rs)
         out.append({"family": family, "method": method, "scenes": len({r["problem"] for r in rs}),
                     "successes": sum(bool(r["success"]) for r in rs), "trials": len(rs),
                     "time_median_s": _median([r["planning_time_s"] for r in rs]),

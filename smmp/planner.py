@@ -137,11 +137,11 @@ class Planner:
             raise SmmpError(f"{where}: ({pose[0]:g}, {pose[1]:g}) is outside the arena of {self.problem.scene_file} "
                             f"(x in [{arena.x[0]:g}, {arena.x[1]:g}], y in [{arena.y[0]:g}, {arena.y[1]:g}])")
         from smmp.kinematics.akr import build_robot_akr
-        from smmp.world import base_pose_values, static_geometry
+        from smmp.world import static_geometry
 
         world = initial_world(self.problem, pose)
         akr = build_robot_akr(self.problem.robot, static=static_geometry(self.problem, world))
-        pairs = akr.compiled.colliding_pairs(akr.named_q(world.with_robot(base_pose_values(pose)).robot), 0.0)
+        pairs = akr.compiled.colliding_pairs(akr.named_q(world.robot), 0.0)
         if pairs:
             a, b = pairs[0]
             more = f" (and {len(pairs) - 1} more pair(s))" if len(pairs) > 1 else ""

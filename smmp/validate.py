@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from smmp.goals import goal_error, goal_reached
+from smmp.kinematics.collision import pair_distances
 from smmp.motion import Failure, MotionProblem, Trajectory
 
 LIMIT_TOL = 1e-6
@@ -59,15 +60,14 @@ def _frame_positions(model, data, q) -> np.ndarray:
     return np.array([f.translation for f in data.oMf])
 
 
-def colliding_pair(compiled, q, resting: tuple[int, ...] = ()) -> str | None:
-    """Names of the first colliding pair at ``q`` (signed distance below zero), or None.
-    ``resting`` pairs (resting contact) collide only deeper than ``RESTING_TOLERANCE``."""
+def colliding_pair_ids(compiled, q, resting: tuple[int, ...] = ()) -> list[int] | None:
+    """Indices of the pairs colliding at ``q`` (signed distance below zero), or None when
+    nothing collides; ``resting`` pairs (resting contact) collide only deeper than
+    ``RESTING_TOLERANCE``. Empty (not None) when coal reports a collision it names no pair for."""
     if not compiled.in_collision(q, 0.0):
         return None
     ids = compiled.colliding_pair_ids(q, 0.0)
     if resting:
-        from smmp.kinematics.collision import pair_distances
-
         calm = set(resting) & set(ids)
         if calm:
             res = pair_distances(compiled, q, sorted(calm))
@@ -75,6 +75,14 @@ def colliding_pair(compiled, q, resting: tuple[int, ...] = ()) -> str | None:
         ids = [k for k in ids if k not in calm]
         if not ids:
             return None
+    return ids
+
+
+def colliding_pair(compiled, q, resting: tuple[int, ...] = ()) -> str | None:
+    """Names of the first colliding pair at ``q`` (see :func:`colliding_pair_ids`), or None."""
+    ids = colliding_pair_ids(compiled, q, resting)
+    if ids is None:
+        return None
     return " vs ".join(compiled.pair_names[ids[0]]) if ids else "unknown pair"
 
 

@@ -13,7 +13,7 @@ import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import tomli_w
+from smmp.families import toml_text
 
 
 def _flip_xyz(v):
@@ -89,7 +89,7 @@ def mirror_problem(folder: Path, out: Path, name: str | None = None) -> Path:
     scene = out / "scene.toml"
     data = _mirror_scene(tomllib.loads(scene.read_text()))
     data["name"] = name or f"{data['name']}_mirrored"
-    scene.write_text(tomli_w.dumps(data))
+    scene.write_text(toml_text(data))
     for urdf in out.rglob("*.urdf"):
         _mirror_urdf(urdf)
     return out

@@ -146,7 +146,6 @@ class TrajOptProblem:
         T, n = s.waypoints, akr.nq
         self.T, self.n = T, n
         self.d_safe = s.safety_distance if s.safety_distance > 0 else problem.safety_distance
-        self.margin = self.d_safe + s.collision_margin
         self.K = s.collision_slots
         if samples is None:
             fr = (np.arange(1, s.segment_samples + 1) / (s.segment_samples + 1)) if s.segment_samples > 0 else np.zeros(0)

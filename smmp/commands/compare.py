@@ -107,8 +107,8 @@ def stack_specs(args, registry) -> dict[str, dict]:
 
 
 def run(args) -> int:
-    from smmp.benchmark import (SUMMARY_FIELDS, Trial, format_table, load_rows, run_benchmark, stderr_progress,
-                                summarise)
+    from smmp.benchmark import (SUMMARY_FIELDS, Trial, format_table, load_rows, row_key, run_benchmark,
+                                stderr_progress, summarise)
     from smmp.outputs import write_atomic
     from smmp.plots import comparison_figure, cumulative_success_figure
     from smmp.registry import default_registry
@@ -145,7 +145,7 @@ def run(args) -> int:
               for i in range(1 if Path(p).name in family_of else args.trials)]
     run_benchmark(trials, specs, out, jobs=args.jobs, time_budget=args.time_budget, progress=stderr_progress)
     wanted = {t.key for t in trials}
-    rows = [r for r in load_rows(out) if (r["problem"], r["method"], int(r["seed"])) in wanted]
+    rows = [r for r in load_rows(out) if row_key(r) in wanted]
     summary = summarise(rows)
     table = format_table(summary)
     print(table)

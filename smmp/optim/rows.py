@@ -22,7 +22,7 @@ import numpy as np
 
 from smmp.kinematics.collision import distance_rows
 from smmp.optim.sqp import ConstraintGroup, SparsityPattern
-from smmp.validate import colliding_pair, dense_samples
+from smmp.validate import colliding_pair_ids, dense_samples
 
 UNUSED_SLOT = -1.0  # value of an unused collision slot (an inequality comfortably satisfied)
 
@@ -136,9 +136,10 @@ def dense_hits(compiled, W: np.ndarray, resolution: float, pairs=None, edge: flo
     them): the median fraction of each colliding run, kept ``edge`` away from the waypoints."""
     hits: dict[int, list[float]] = {}
     for tf, q in dense_samples(compiled, W, resolution):
-        if tf == 0.0 or colliding_pair(compiled, q, resting) is None:
+        if tf == 0.0:
             continue
-        if pairs is not None and not any(pairs[k] for k in compiled.colliding_pair_ids(q, 0.0)):
+        ids = colliding_pair_ids(compiled, q, resting)
+        if ids is None or (pairs is not None and not any(pairs[k] for k in ids)):
             continue
         t = int(np.ceil(tf)) - 1
         hits.setdefault(t, []).append(tf - t)
