@@ -55,12 +55,13 @@ def _base_top(robot) -> float:
     return robot.base_height + (float(max(tops)) if tops else 0.0)
 
 
-def base_grid(problem, static):
+def base_grid(problem, footprint: "BaseFootprint"):
+    """The occupancy grid of the base among the obstacle footprints of ``footprint``
+    (:func:`base_footprint`), obstacles inflated by the base's half width plus a clearance."""
     from smmp.basegrid import OccupancyGrid, blocked_predicate
 
-    robot = problem.robot
-    radius = min(robot.footprint) + GRID_CLEARANCE
-    pred = blocked_predicate(footprint_obstacles(static, _base_top(robot)), footprint=radius)
+    radius = min(problem.robot.footprint) + GRID_CLEARANCE
+    pred = blocked_predicate(footprint.obstacles, footprint=radius)
     arena = problem.scene.arena
     return OccupancyGrid.from_predicate((arena.x[0], arena.y[0]), (arena.x[1], arena.y[1]), pred, GRID_RESOLUTION)
 
@@ -140,8 +141,8 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
-    scene = SceneContext(grid=base_grid(problem, static), footprint=base_footprint(problem, static),
-                         base_region=base_region(obj, action))
+    footprint = base_footprint(problem, static)
+    scene = SceneContext(grid=base_grid(problem, footprint), footprint=footprint, base_region=base_region(obj, action))
     mp = MotionProblem(action=str(action), akr=akr, q_start=q_start, goal=goal,
                        safety_distance=settings.safety_distance, scene=scene, resting_pairs=resting)
     return ActionProblem(action, mp, np.asarray(target_xy, dtype=float), fixed, weights,

@@ -355,7 +355,7 @@ def _reach_free(problem, env: ReachEnvelope, world, T_tcp: np.ndarray, start_xy,
         free |= ~footprint.blocked(xy, float(yaw), clearance)
     if not free.any():
         return False
-    grid = base_grid(problem, static)
+    grid = base_grid(problem, footprint)
     s = np.linspace(0.0, 1.0, 40)[:, None]
     for p in xy[free]:
         if not grid.reachable(start_xy, p):
