@@ -16,12 +16,15 @@ import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable
+from typing import TYPE_CHECKING, Callable, Iterable
 
 from smmp.errors import SmmpError
 from smmp.outputs import write_atomic
+
+if TYPE_CHECKING:
+    from smmp.actions import PlanningSettings
 
 TRIALS_FILE = "trials.jsonl"
 TORN_SUFFIX = ".torn"  # lines of trials.jsonl that were cut short, moved aside
@@ -132,17 +135,15 @@ def failed_trial(trial: Trial, reason: str, kind: str = "error") -> dict:
             "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
 
 
-def run_trial(trial: Trial, stack_spec: dict, time_budget: float | None) -> dict:
+def run_trial(trial: Trial, stack_spec: dict, settings: PlanningSettings) -> dict:
     """Run one trial (in this or a worker process) through :class:`smmp.Planner`; returns
     the full result dict."""
-    from smmp.actions import PlanningSettings
     from smmp.planner import Planner
     from smmp.registry import default_registry
     from smmp.stack import Stack, stack_from_dict
 
     registry = default_registry()
     stack = stack_from_dict(stack_spec["data"], registry, stack_spec["where"])
-    settings = PlanningSettings() if time_budget is None else replace(PlanningSettings(), time_budget=time_budget)
     try:
         planner = Planner(trial.problem, stack=Stack(trial.stack_name, stack.choices), settings=settings,
                           registry=registry)
@@ -173,8 +174,14 @@ def append_row(path: Path, row: dict) -> None:
 
 
 def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Path, jobs: int = 1,
-                  time_budget: float | None = None, progress: Callable[[str], None] | None = None) -> list[dict]:
-    """Run the trials not yet in ``out_dir``; returns the rows of the newly finished ones."""
+                  settings: PlanningSettings | None = None,
+                  progress: Callable[[str], None] | None = None) -> list[dict]:
+    """Run the trials not yet in ``out_dir`` with ``settings`` (default: the defaults);
+    returns the rows of the newly finished ones."""
+    if settings is None:
+        from smmp.actions import PlanningSettings
+
+        settings = PlanningSettings()
     out_dir.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda m: None)
     repaired = repair_trials(out_dir)
@@ -198,10 +205,10 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
 
     if jobs <= 1:
         for t in todo:
-            report(_store(out_dir, run_trial(t, stacks[t.stack_name], time_budget)))
+            report(_store(out_dir, run_trial(t, stacks[t.stack_name], settings)))
         return rows
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run_trial, t, stacks[t.stack_name], time_budget): t for t in todo}
+        futures = {pool.submit(run_trial, t, stacks[t.stack_name], settings): t for t in todo}
         for fut in as_completed(futures):
             t = futures[fut]
             try:

@@ -121,7 +121,7 @@ def run(args) -> int:
     from smmp.outputs import check_output_dir
 
     check_seed(args.seed)
-    planning_settings(args.time_budget)  # a positive, finite budget
+    settings = planning_settings(args.time_budget)  # a positive, finite budget, checked before any trial
     check_output_dir(args.out)
     registry = default_registry()
     specs = stack_specs(args, registry)
@@ -143,7 +143,7 @@ def run(args) -> int:
                         "trials are kept by problem name, so give each one once")
     trials = [Trial(p, name, args.seed + i, names[p]) for p in problems for name in specs
               for i in range(1 if Path(p).name in family_of else args.trials)]
-    run_benchmark(trials, specs, out, jobs=args.jobs, time_budget=args.time_budget, progress=stderr_progress)
+    run_benchmark(trials, specs, out, jobs=args.jobs, settings=settings, progress=stderr_progress)
     wanted = {t.key for t in trials}
     rows = [r for r in load_rows(out) if row_key(r) in wanted]
     summary = summarise(rows)
