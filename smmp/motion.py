@@ -109,11 +109,17 @@ class MotionProblem:
 @dataclass(frozen=True, eq=False)
 class MotionQuery:
     """One attempt at a :class:`MotionProblem`: towards ``q_goal`` (chosen by the refiner)
-    within ``time_budget`` seconds, random choices seeded by ``seed``."""
+    within ``time_budget`` seconds, random choices seeded by ``seed``.
+
+    ``alternatives`` are the refiner's next-ranked goal configurations, best first. Every
+    one of them reaches the task goal, so a backend that plans towards a set of goals at
+    once (RRT-Connect growing a tree from each) may end at any of them; a backend that
+    plans towards one goal ignores them. The trajectory's last waypoint says which."""
 
     q_goal: np.ndarray
     time_budget: float = 30.0
     seed: int = 0
+    alternatives: tuple[np.ndarray, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

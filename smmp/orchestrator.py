@@ -241,7 +241,8 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
         while pending[i] and tried < settings.goal_tries and not deadline.expired():
             tried += 1
             budget = min(settings.time_budget, deadline.remaining())
-            query = MotionQuery(pending[i].pop(0), budget, seed * 1000 + i)
+            goal = pending[i].pop(0)
+            query = MotionQuery(goal, budget, seed * 1000 + i, alternatives=tuple(pending[i]))
             step, result = _attempt(ap, backend, initialiser, query)
             acc["motion_s"] += step.timings["motion_s"]
             acc["validate_s"] += step.timings["validate_s"]

@@ -143,3 +143,29 @@ def test_goal_yaw_is_wrapped_towards_the_start_within_the_limits(door):
     hinge = akr.compiled.joint_names.index("hinge")
     q_goal[hinge] = 1.5  # a hinge of range [-pi/2, pi/2] has no second value
     assert wrap_towards(akr, q_goal, q_start)[hinge] == 1.5
+
+
+def test_the_refiners_alternative_goals_are_planned_towards_at_once(door):
+    """A first goal walled off behind the closed door and a reachable alternative: the
+    planner grows towards both and ends at the alternative, within a budget that the
+    walled-off goal alone spends without a path."""
+    query, pick, _ = door
+    mp = pick.problem
+    walled_off = mp.q_start.copy()
+    walled_off[mp.akr.base_dofs[:2]] = [6.2, 2.0]
+    result = RRTConnectBackend().solve(mp, MotionQuery(walled_off, 2.0, 11, alternatives=(query.q_goal,)), None)
+    assert result.success, result.reason
+    assert result.info["goals"] == 2 and result.info["attempt1"]["goal_reached"] == 1
+    assert np.allclose(result.trajectory.waypoints[-1], query.q_goal)
+    assert validate(mp, result.trajectory).success
+
+
+def test_goals_that_cannot_be_reached_are_dropped_with_their_reasons(door):
+    query, pick, _ = door
+    mp = pick.problem
+    in_wall = query.q_goal.copy()
+    in_wall[mp.akr.base_dofs[:2]] = [5.0, 2.0]
+    result = RRTConnectBackend(max_goals=2).solve(
+        mp, MotionQuery(in_wall, BUDGET, 11, alternatives=(query.q_goal, in_wall)), None)
+    assert result.success, result.reason
+    assert result.info["goals"] == 1 and result.info["goals_rejected"] == ["goal configuration in collision"]

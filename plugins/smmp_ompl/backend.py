@@ -20,6 +20,11 @@ RRT-Connect; this backend does that on the AKR joint space:
   constrained motions every ``delta`` along the manifold). If the start or goal is closer
   than ``clearance`` to something (a gripper at a handle is), the margin drops to 90 % of
   their clearance.
+* **goals**: the query's goal and its ``alternatives`` (the refiner's next-ranked goals), at
+  most ``max_goals``, each wrapped, projected onto the manifold and checked, become OMPL goal
+  states: RRT-Connect grows a goal tree from each as it samples them, so the budget is spent
+  across all of them instead of on the first (a goal the base can hardly reach no longer
+  takes the whole budget). The path ends at whichever it reached (``info.goal_reached``).
 * **budget**: ``min(query.time_budget, time_limit)`` (``time_limit <= 0``: the query's)
   covers planning, simplification and post-processing; the planner gets what is left after
   reserving the simplification time. ``APPROXIMATE_SOLUTION`` (what RRT-Connect reports on
@@ -86,6 +91,7 @@ class RRTConnectSettings:
     chord_tolerance: float = 5e-3  # chain error allowed on chords between waypoints
     attempts: int = 3  # planning attempts when the validator rejects a path
     wrap_goal: bool = True  # revolute goal values +-2 pi (same pose) nearer the start, within limits
+    max_goals: int = 8  # goal configurations planned towards at once: the query's goal and its alternatives
 
 
 class _ChainConstraint:
@@ -148,10 +154,11 @@ class RRTConnectBackend:
             raise ValueError("rrt-connect: bad constrained_space or base_bounds")
 
     # -- problem set-up ------------------------------------------------------------------
-    def bounds(self, problem: MotionProblem, q_goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, problem: MotionProblem, goals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Sampling bounds containing the start and every goal (``goals``: one per row)."""
         akr, s = problem.akr, self.settings
         lo, hi = akr.compiled.lower.copy(), akr.compiled.upper.copy()
-        ends = np.vstack([problem.q_start, q_goal])
+        ends = np.vstack([problem.q_start, np.atleast_2d(goals)])
         xy = np.asarray(akr.base_dofs[:2], dtype=int)
         if len(xy) == 2:
             if s.base_bounds == "box":
@@ -196,26 +203,29 @@ class RRTConnectBackend:
             return failed(failure, reason, iterations=attempts, planning_time_s=time.perf_counter() - t0, info=info)
 
         q_start = np.asarray(problem.q_start, dtype=float).copy()
-        q_goal = np.asarray(query.q_goal, dtype=float).copy()
-        if s.wrap_goal:
-            q_goal = wrap_towards(akr, q_goal, q_start)
-            info["goal_wrapped"] = bool(np.any(np.abs(q_goal - query.q_goal) > 1e-9))
-        if akr.chain_dim > 0:
-            if chain_error(akr, q_start) > s.constraint_tolerance:
-                return fail(Failure.CHAIN, f"start violates the chain constraint (error {chain_error(akr, q_start):.3g})")
-            q_goal, ok = project(akr, q_goal, tolerance=min(1e-6, s.constraint_tolerance))
-            if not ok:
-                return fail(Failure.CHAIN, f"goal configuration is off the chain manifold (error {chain_error(akr, q_goal):.3g})")
-            if not goal_reached(akr, q_goal, problem.goal):
-                return fail(Failure.GOAL, "goal configuration misses the task goal once projected onto the chain manifold")
-        clear_start, clear_goal = min_clearance(compiled, q_start), min_clearance(compiled, q_goal)
+        if akr.chain_dim > 0 and chain_error(akr, q_start) > s.constraint_tolerance:
+            return fail(Failure.CHAIN, f"start violates the chain constraint (error {chain_error(akr, q_start):.3g})")
+        clear_start = min_clearance(compiled, q_start)
         if clear_start < 0:
             return fail(Failure.COLLISION, "start configuration in collision")
-        if clear_goal < 0:
-            return fail(Failure.COLLISION, "goal configuration in collision")
+        asked = [query.q_goal, *query.alternatives][:max(1, s.max_goals)]
+        goals, rejected = [], []
+        for q in asked:
+            q_goal, failure, why = self.goal_state(problem, q_start, q)
+            if failure is None:
+                goals.append(q_goal)
+            else:
+                rejected.append((failure, why))
+        info["goals"] = len(goals)
+        info["goals_rejected"] = [why for _, why in rejected]
+        if s.wrap_goal:
+            info["goal_wrapped"] = bool(goals) and bool(np.any(np.abs(goals[0] - query.q_goal) > 1e-9))
+        if not goals:
+            return fail(*rejected[0])
+        clear_goal = min(min_clearance(compiled, q) for q in goals)
         margin = max(0.0, min(s.clearance, START_GOAL_MARGIN * clear_start, START_GOAL_MARGIN * clear_goal))
         info["clearance_m"] = margin
-        lo, hi = self.bounds(problem, q_goal)
+        lo, hi = self.bounds(problem, np.array(goals))
         info["base_bounds"] = [lo[akr.base_dofs[:2]].round(3).tolist(), hi[akr.base_dofs[:2]].round(3).tolist()]
 
         failure, reason = Failure.NO_PATH, ""
@@ -226,7 +236,7 @@ class RRTConnectBackend:
             if plan_time < MIN_PLAN_TIME and attempt > 0:
                 break
             attempt += 1
-            out = self._plan_once(problem, q_start, q_goal, lo, hi, margin, max(plan_time, MIN_PLAN_TIME),
+            out = self._plan_once(problem, q_start, goals, lo, hi, margin, max(plan_time, MIN_PLAN_TIME),
                                   deadline, seed=query.seed * 7919 + attempt)
             info.update({f"attempt{attempt}": out["info"]})
             if out["waypoints"] is None:
@@ -242,10 +252,32 @@ class RRTConnectBackend:
             margin *= MARGIN_GROWTH  # start/goal may now be "invalid": OMPL then reports it
             if margin > MARGIN_GROWTH * max(clear_start, clear_goal, s.clearance):
                 break
-        return fail(failure, reason or f"no solution within {budget:.1f} s", attempt)
+        towards = f" towards {len(goals)} goal configurations" if len(goals) > 1 else ""
+        return fail(failure, reason or f"no solution within {budget:.1f} s{towards}", attempt)
 
-    def _plan_once(self, problem, q_start, q_goal, lo, hi, margin, plan_time, deadline, seed) -> dict:
-        """One OMPL setup and solve; returns waypoints (or None and a reason) and stats."""
+    def goal_state(self, problem: MotionProblem, q_start: np.ndarray, q: np.ndarray):
+        """A refiner's goal as the planner's goal state: wrapped towards the start, on the
+        chain manifold, still reaching the task goal, not in collision; or why not
+        (``(None, failure, reason)``)."""
+        akr = problem.akr
+        q_goal = np.asarray(q, dtype=float).copy()
+        if self.settings.wrap_goal:
+            q_goal = wrap_towards(akr, q_goal, q_start)
+        if akr.chain_dim > 0:
+            q_goal, ok = project(akr, q_goal, tolerance=min(1e-6, self.settings.constraint_tolerance))
+            if not ok:
+                return None, Failure.CHAIN, (f"goal configuration is off the chain manifold "
+                                             f"(error {chain_error(akr, q_goal):.3g})")
+            if not goal_reached(akr, q_goal, problem.goal):
+                return None, Failure.GOAL, "goal configuration misses the task goal once projected onto the chain manifold"
+        if min_clearance(akr.compiled, q_goal) < 0:
+            return None, Failure.COLLISION, "goal configuration in collision"
+        return q_goal, None, ""
+
+    def _plan_once(self, problem, q_start, goals, lo, hi, margin, plan_time, deadline, seed) -> dict:
+        """One OMPL setup and solve towards any of ``goals`` (OMPL goal states: RRT-Connect
+        roots a goal tree at each as it samples them); returns waypoints (or None and a
+        reason) and stats."""
         from ompl import base as ob
         from ompl import geometric as og
         from ompl import util as ou
@@ -294,18 +326,22 @@ class RRTConnectBackend:
             si = ob.SpaceInformation(rv)
         ss = og.SimpleSetup(si)
         ss.setStateValidityChecker(valid)
-        start, goal = space.allocState(), space.allocState()
-        if constrained:
-            start.copy([float(v) for v in q_start])
-            goal.copy([float(v) for v in q_goal])
-        else:
-            for i in range(n):
-                start[i] = float(q_start[i])
-                goal[i] = float(q_goal[i])
-        if constrained and s.constrained_space == "atlas":
-            space.anchorChart(start)
-            space.anchorChart(goal)
-        ss.setStartAndGoalStates(start, goal)
+        def state(q):
+            st = space.allocState()
+            if constrained:
+                st.copy([float(v) for v in q])
+            else:
+                for i in range(n):
+                    st[i] = float(q[i])
+            if constrained and s.constrained_space == "atlas":
+                space.anchorChart(st)
+            return st
+
+        ss.setStartState(state(q_start))
+        goal_states = ob.GoalStates(si)
+        for q in goals:
+            goal_states.addState(state(q))
+        ss.setGoal(goal_states)
         planner = og.RRTConnect(si)
         if s.range > 0:
             planner.setRange(float(s.range))
@@ -335,7 +371,8 @@ class RRTConnectBackend:
         path.interpolate(int(max(s.waypoints, 2)))
         W = np.array([[st[i] for i in range(n)] for st in path.getStates()], dtype=float)
         W = np.clip(W, lo, hi)
-        W[0], W[-1] = q_start, q_goal
+        stats["goal_reached"] = k = int(np.argmin([np.max(np.abs(W[-1] - q)) for q in goals]))
+        W[0], W[-1] = q_start, goals[k]
         if constrained:
             W[1:-1] = np.array([project(akr, q)[0] for q in W[1:-1]]).reshape(-1, n)
             W, worst = densify(akr, W, s.chord_tolerance)

@@ -40,6 +40,8 @@ def params() -> tuple[Param, ...]:
         Param("attempts", "int", d.attempts, "planning attempts when the validator rejects a path", min=1, max=MAX_ATTEMPTS),
         Param("wrap_goal", "bool", d.wrap_goal, "shift revolute goal values by 2 pi (same pose) towards the start "
                                                 "where the limits allow"),
+        Param("max_goals", "int", d.max_goals, "goal configurations planned towards at once (the refiner's "
+                                               "ranked goals, best first)", min=1, max=MAX_ATTEMPTS),
     )
 
 
