@@ -223,10 +223,11 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     refine_info: dict[int, dict] = {}
     spent: dict[int, dict] = {}  # action index -> accumulated timings of every attempt
     backtracks = 0
+    say = progress or (lambda msg: None)
+    n = len(actions)
     i = 0
     while i < len(actions):
-        if progress:
-            progress(f"[{i + 1}/{len(actions)}] {actions[i]}")
+        say(f"[{i + 1}/{n}] {actions[i]} ...")
         t0 = time.perf_counter()
         ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
@@ -264,6 +265,7 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
                              "backtracks": backtracks})
         del steps[i:]
         steps.append(step)
+        say(_step_line(i, n, step, time.perf_counter() - t0, tried, deadline))
         if step.success:
             del worlds[i + 1:]
             worlds.append(apply_action(problem, worlds[i], ap, result.trajectory.waypoints[-1]))
@@ -276,11 +278,22 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             pending[i - 1] = [q for q in pending.get(i - 1, []) if not _alike(q, failed_at, ap.problem.akr)]
             if pending[i - 1]:
                 backtracks += 1
+                say(f"  backtrack {backtracks}/{settings.backtracks}: [{i}/{n}] {actions[i - 1]} re-planned to its "
+                    f"next goal ({len(pending[i - 1])} left)")
                 pending.pop(i, None)  # this action is sampled afresh in the new world
                 i -= 1
                 continue
         break
     return steps
+
+
+def _step_line(i: int, n: int, step: StepRecord, visit_s: float, tried: int, deadline: Deadline) -> str:
+    """How a visit of an action ended, for the progress display: its time, goals tried,
+    the plan's budget used."""
+    outcome = "ok" if step.success else f"FAILED ({step.failure.value if step.failure else '?'})"
+    return (f"[{i + 1}/{n}] {step.action} {outcome} in {visit_s:.2f} s, "
+            f"{tried} goal{'s' if tried != 1 else ''} tried; elapsed {deadline.elapsed():.1f} s of "
+            f"{deadline.seconds:.0f} s")
 
 
 @dataclass(frozen=True)
