@@ -27,6 +27,19 @@ Both plan the mobile base and the manipulator separately, never in the joint A-S
 
   When no acceptable arm pose exists the walk stops there and the backend reports
   ``no-ik`` with the partial trajectory (the end effector cannot stay on the handle).
+* **carry and place** (``place-akr`` with a pose goal: a rigid object onto its support, a
+  tool's tip to its target): the base path from the current base pose to the base goal
+  with the arm holding the object as it is (A* + smoothing, the robot and the object it
+  holds vs the static scene, resting contact with the goal's support allowed); then the
+  arm alone, base fixed, places it: trajectory optimisation of the arm joints against
+  every pair, from the carrying pose to the refiner's IK solution. An object whose root
+  keeps a chain constraint while held (a ``planar`` root pushed along the floor) is
+  placed by arm IK at every waypoint instead (base fixed), along the straight line of its
+  goal link from where the base left it to its goal pose, so that the chain holds.
+
+The same motions serve every object kind: a pick of a rigid object or a tool is a reach;
+a tool driving an articulated object (a tool grasp: the tool part of the robot, the object
+attached at its tip) is an opening walk whose chain runs through the tool.
 
 The trajectory is expressed in the action's AKR (base, arm and object joints, in AKR
 order) so the strict validator judges it like any other method's: densely checked
@@ -42,10 +55,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import pinocchio as pin
+
 from smmp.basegrid import astar, resample_path
 from smmp.goals import joint_indices
 from smmp.ik import IKSettings, solve_ik
-from smmp.motion import Deadline, Failure, JointGoal, MotionProblem, MotionQuery, MotionResult, Trajectory, failed
+from smmp.motion import (Deadline, Failure, JointGoal, MotionProblem, MotionQuery, MotionResult, PoseGoal, Trajectory,
+                         failed)
+
+from smmp.validate import colliding_pair_ids
 
 from smmp_baselines.smoothing import smooth_dofs
 from smmp_baselines.steps import walk
@@ -57,7 +75,7 @@ VARIANTS = ("bl1", "bl2")
 class BaselineSettings:
     variant: str = "bl1"
     waypoints: int = 30  # base waypoints: the reach path and the opening walk (n steps = waypoints - 1)
-    arm_waypoints: int = 15  # the arm's reach to the handle
+    arm_waypoints: int = 15  # the arm's reach to the handle, or its placing motion
     ik_attempts: int = 200  # per opening step (authors: 200)
     accept_within: float = 0.25  # rad: an IK solution this close to the previous arm pose ends the attempts
     nudges: int = 100  # BL2: object-joint nudges per step (authors: up to 100)
@@ -101,6 +119,36 @@ class BaselineBackend:
         statics = set(akr.compiled.static_names)
         return {o for o in akr.compiled.geom_owner if o not in statics and o not in obj}
 
+    def _modelled(self, akr) -> np.ndarray:
+        """Mask of the pairs the variant models: BL2 every pair; BL1 none of the
+        manipulated object's (it does not model the object it manipulates)."""
+        c = akr.compiled
+        if self.settings.variant != "bl1" or akr.obj is None:
+            return np.ones(len(c.pair_names), bool)
+        obj = set(akr.obj.tree.links)
+        return np.array([a not in obj and b not in obj for a, b in c.pair_names], bool)
+
+    def _acceptable(self, problem: MotionProblem):
+        """Whether an arm pose is acceptable: clear by ``clearance`` of what the variant
+        models (BL1: the environment and itself; BL2: everything, the manipulated object
+        included); resting contact with a placement's support as the validator allows."""
+        c = problem.akr.compiled
+        modelled = self._modelled(problem.akr)
+        clearance, resting = self.settings.clearance, problem.resting_pairs
+
+        def acceptable(q) -> bool:
+            if not c.in_collision(q, clearance):
+                return True
+            if resting and clearance <= 0:
+                ids = colliding_pair_ids(c, q, resting)
+                if ids is None:
+                    return True
+            else:
+                ids = c.colliding_pair_ids(q, clearance)
+            return not any(modelled[k] for k in ids)
+
+        return acceptable
+
     @staticmethod
     def _base_links(akr) -> set[str]:
         """The robot's base body: its root link and every link fixed to it."""
@@ -135,7 +183,8 @@ class BaselineBackend:
         W[0] = q_from
         if s.smooth and T > 2:
             r = smooth_dofs(akr, W, bd, pairs, d_safe=self._d_safe(problem), max_iterations=s.smooth_iterations,
-                            time_limit=min(10.0, max(0.1, 0.3 * deadline.remaining())))
+                            time_limit=min(10.0, max(0.1, 0.3 * deadline.remaining())),
+                            resting=problem.resting_pairs)
             info[f"{what}_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
                                          "max_violation": round(float(r.max_violation), 6)}
             if r.feasible:
@@ -151,8 +200,10 @@ class BaselineBackend:
         try:
             if problem.akr.obj is None:
                 W = self._reach(problem, query, deadline, info)
-            else:
+            elif isinstance(problem.goal, JointGoal):
                 W = self._open(problem, query, deadline, info)
+            else:
+                W = self._carry(problem, query, deadline, info)
         except _Failure as f:
             traj = None if f.W is None else Trajectory(problem.joint_names, f.W)
             return failed(f.failure, f.reason, traj, planning_time_s=time.perf_counter() - t0, info=info)
@@ -160,42 +211,102 @@ class BaselineBackend:
                             info=info)
 
     def _reach(self, problem: MotionProblem, query: MotionQuery, deadline: Deadline, info: dict) -> np.ndarray:
+        """Base to the base goal (arm as it is; robot links vs the static scene), then the arm."""
+        akr = problem.akr
+        bd = np.asarray(akr.base_dofs)
+        pairs = akr.compiled.static_pair_mask(self._robot_links(akr))
+        W1 = self._base_path(problem, problem.q_start, np.asarray(query.q_goal, float)[bd], pairs, deadline, info,
+                             "base")
+        return np.vstack([W1, self._arm_motion(problem, W1, query, deadline, info)[1:]])
+
+    def _carry(self, problem: MotionProblem, query: MotionQuery, deadline: Deadline, info: dict) -> np.ndarray:
+        """Base to the base goal carrying the object (the arm holding it as it is; the robot
+        and the object vs the static scene), then the arm places it."""
+        akr = problem.akr
+        bd = np.asarray(akr.base_dofs)
+        # the robot and (BL2) the object it carries against the static scene
+        pairs = akr.compiled.static_pair_mask() & self._modelled(akr)
+        W1 = self._base_path(problem, problem.q_start, np.asarray(query.q_goal, float)[bd], pairs, deadline, info,
+                             "carry")
+        if akr.chain_dim > 0:
+            W2 = self._place_walk(problem, W1[-1], query, deadline, info)
+        else:
+            W2 = self._arm_motion(problem, W1, query, deadline, info)
+        return np.vstack([W1, W2[1:]])
+
+    def _arm_motion(self, problem: MotionProblem, W1: np.ndarray, query: MotionQuery, deadline: Deadline,
+                    info: dict) -> np.ndarray:
+        """The arm alone, base fixed where ``W1`` ends, to the goal's arm pose: optimised over
+        the arm joints against every pair the variant models (resting contact allowed)."""
         akr = problem.akr
         s = self.settings
-        bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
-        q0, qg = np.asarray(problem.q_start, float), np.asarray(query.q_goal, float)
-        pairs = akr.compiled.static_pair_mask(self._robot_links(akr))
-        W1 = self._base_path(problem, q0, qg[bd], pairs, deadline, info, "base")
-        # then the arm, base fixed at the reach pose
+        ad = np.asarray(akr.arm_dofs)
         q_mid = W1[-1]
         q_end = q_mid.copy()
-        q_end[ad] = qg[ad]
+        q_end[ad] = np.asarray(query.q_goal, float)[ad]
         sl = np.linspace(0.0, 1.0, s.arm_waypoints)[:, None]
         W2 = (1 - sl) * q_mid[None] + sl * q_end[None]
         if deadline.expired():
             raise _Failure(Failure.TIMEOUT, "timeout: after the base path, before the arm", W1)
-        r = smooth_dofs(akr, W2, ad, np.ones(len(akr.compiled.pair_names), bool), d_safe=self._d_safe(problem),
-                        max_iterations=s.smooth_iterations, time_limit=min(10.0, max(0.1, deadline.remaining())))
+        r = smooth_dofs(akr, W2, ad, self._modelled(akr), d_safe=self._d_safe(problem),
+                        max_iterations=s.smooth_iterations, time_limit=min(10.0, max(0.1, deadline.remaining())),
+                        resting=problem.resting_pairs)
         info["arm_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
                                  "max_violation": round(float(r.max_violation), 6)}
-        if r.feasible:
-            W2 = r.waypoints
-        return np.vstack([W1, W2[1:]])
+        return r.waypoints if r.feasible else W2
 
-    def _arm_ik(self, akr, q_template: np.ndarray, prev_arm: np.ndarray, attempts: int, ok, rng) -> np.ndarray | None:
-        """The acceptable arm pose holding the handle nearest ``prev_arm`` (base, object fixed)."""
+    def _place_walk(self, problem: MotionProblem, q_mid: np.ndarray, query: MotionQuery, deadline: Deadline,
+                    info: dict) -> np.ndarray:
+        """Place an object whose root keeps a chain constraint: the goal link's pose goes in
+        a straight line (SE(3) geodesic) from where it is at ``q_mid`` to the goal pose, and
+        at each of ``arm_waypoints`` the arm IK (base fixed, the previous pose as the seed)
+        holds it there with the chain (the refiner's goal configuration only placed the base)."""
+        akr = problem.akr
+        s = self.settings
+        goal = problem.goal
+        ad = np.asarray(akr.arm_dofs)
+        acceptable = self._acceptable(problem)
+        rng = np.random.default_rng([int(query.seed), 12])
+        A = pin.SE3(akr.compiled.link_pose(q_mid, goal.link))
+        B = pin.SE3(np.asarray(goal.pose, float))
+        if goal.position_only:
+            B = pin.SE3(A.rotation, B.translation)
+        out, q = [q_mid], q_mid.copy()
+        n = s.arm_waypoints - 1
+        for k in range(1, n + 1):
+            if deadline.expired():
+                raise _Failure(Failure.TIMEOUT, f"timeout: placing walk at waypoint {k}/{n}", np.array(out))
+            T = pin.SE3.Interpolate(A, B, k / n).homogeneous
+            step_goal = PoseGoal(goal.link, T, goal.tolerance, goal.angle_tolerance, goal.position_only)
+            sol = self._arm_ik(akr, step_goal, q, q[ad], s.ik_attempts, acceptable, rng)
+            if sol is None:
+                info["place_walk"] = {"steps_done": k - 1, "steps": n}
+                what = "clear of the environment" if s.variant == "bl1" else "collision-free"
+                raise _Failure(Failure.NO_IK, f"no-ik: no {what} arm pose holds {goal.link} on its way to the goal "
+                               f"at waypoint {k}/{n}", np.array(out))
+            out.append(sol)
+            q = sol
+        info["place_walk"] = {"steps_done": n, "steps": n}
+        return np.array(out)
+
+    def _arm_ik(self, akr, goal, q_template: np.ndarray, prev_arm: np.ndarray, attempts: int, ok,
+                rng) -> np.ndarray | None:
+        """The acceptable arm pose reaching ``goal`` (None: the object joints where
+        ``q_template`` has them, the chain holding the handle) nearest ``prev_arm``; base
+        and object fixed, the previous pose first, then random seeds."""
         s = self.settings
         ad = np.asarray(akr.arm_dofs)
         lo, hi = akr.compiled.lower[ad], akr.compiled.upper[ad]
         active = np.zeros(akr.nq, bool)
         active[ad] = True
-        od = np.asarray(akr.object_dofs)
-        here = JointGoal(tuple(akr.compiled.joint_names[i] for i in od), tuple(q_template[od]), 1e-9)
+        if goal is None:
+            od = np.asarray(akr.object_dofs)
+            goal = JointGoal(tuple(akr.compiled.joint_names[i] for i in od), tuple(q_template[od]), 1e-9)
         best, best_d = None, np.inf
         for a in range(attempts):
             q0 = q_template.copy()
             q0[ad] = prev_arm if a == 0 else rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
-            q, conv = solve_ik(akr, here, q0, IKSettings(), active=active)
+            q, conv = solve_ik(akr, goal, q0, IKSettings(), active=active)
             if not conv or not ok(q):
                 continue
             d = float(np.linalg.norm(q[ad] - prev_arm))
@@ -209,8 +320,6 @@ class BaselineBackend:
         akr = problem.akr
         s = self.settings
         goal = problem.goal
-        if not isinstance(goal, JointGoal):
-            raise _Failure(Failure.ERROR, "unsupported: the baselines open articulated objects (joint goals) only")
         c = akr.compiled
         bd, ad = np.asarray(akr.base_dofs), np.asarray(akr.arm_dofs)
         gi = joint_indices(akr, goal.joints)
@@ -221,17 +330,7 @@ class BaselineBackend:
         T = len(W)
         steps = T - 1
         rng = np.random.default_rng([int(query.seed), 11])
-        obj_links = set(akr.obj.tree.links)
-        clearance = s.clearance
-
-        if s.variant == "bl1":
-            def acceptable(q) -> bool:  # the environment and itself; the manipulated object is not modelled
-                if not c.in_collision(q, clearance):
-                    return True
-                return all(a in obj_links or b in obj_links for a, b in c.colliding_pairs(q, clearance))
-        else:
-            def acceptable(q) -> bool:  # everything, the manipulated object included
-                return not c.in_collision(q, clearance)
+        acceptable = self._acceptable(problem)
 
         state = {"prev": q0.copy()}
 
@@ -240,7 +339,7 @@ class BaselineBackend:
             q = prev.copy()
             q[bd] = W[k, bd]
             q[gi] = value
-            sol = self._arm_ik(akr, q, prev[ad], s.nudge_attempts if nudge else s.ik_attempts, acceptable, rng)
+            sol = self._arm_ik(akr, None, q, prev[ad], s.nudge_attempts if nudge else s.ik_attempts, acceptable, rng)
             if sol is not None:
                 state["prev"] = sol
             return sol

@@ -29,7 +29,7 @@ def backend_params(variant: str) -> tuple[Param, ...]:
     d = BaselineSettings(variant=variant)
     common = (
         Param("waypoints", "int", d.waypoints, "base waypoints of the reach path and of the opening walk (steps = waypoints - 1)", min=2, max=MAX_WAYPOINTS),
-        Param("arm_waypoints", "int", d.arm_waypoints, "waypoints of the arm's reach to the handle (base fixed)", min=2, max=MAX_WAYPOINTS),
+        Param("arm_waypoints", "int", d.arm_waypoints, "waypoints of the arm's reach to the handle or its placing motion (base fixed)", min=2, max=MAX_WAYPOINTS),
         Param("ik_attempts", "int", d.ik_attempts, "arm IK attempts per opening step (authors: 200)", min=1, max=MAX_TRIES),
         Param("accept_within", "float", d.accept_within, "an IK solution moving no arm joint more than this (rad) from the previous pose ends the attempts", min=0),
         Param("clearance", "float", d.clearance, "distance (m) an accepted arm pose keeps from what the baseline checks against", min=0, max=1.0),
@@ -56,14 +56,18 @@ def smmp_refiners():
         Param("arm_spread", "float", 0.5, "std. dev. (rad) of the arm seeds around the current arm pose", min=0),
         Param("inside_region", "bool", True, "discard solutions whose base left the region"),
         Param("move_base", "bool", False, "whole-body IK from the region seed (the reference); False: the base stays at the sampled pose"),
-    ), summary="baselines: base goal sampled from the object's reach/final region, IK, base nearest its seed")]
+        Param("derive", "bool", True, "where the scene gives no region for the action, derive one from IK reachability"),
+        Param("derive_goals", "int", 30, "IK goal configurations a derived region is built from", min=1, max=MAX_ATTEMPTS),
+        Param("derive_tries", "int", 600, "IK tries at most for a derived region", min=1, max=MAX_TRIES),
+        Param("arrival_clear", "bool", True, "reaching and carrying: reject base poses where the robot, arm and load as they are, collides"),
+    ), summary="baselines: base goal sampled from the object's reach/final region (or one derived from IK reachability), IK")]
 
 
 @hookimpl
 def smmp_motion_backends():
     return [
         Component("motion_backend", "bl1", _backend("bl1"), backend_params("bl1"),
-                  summary="BL1: A* + smoothed base path, then arm IK to the handle per waypoint, fixed object step"),
+                  summary="BL1: A* + smoothed base path, then the arm (reach, place; per-waypoint arm IK when opening, fixed object step)"),
         Component("motion_backend", "bl2", _backend("bl2"), backend_params("bl2"),
                   summary="BL2: BL1 plus robot-object collision checks, remaining-step advance, object-joint nudging"),
     ]

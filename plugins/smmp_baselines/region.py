@@ -16,6 +16,14 @@ current configuration. Solutions whose base left the region are discarded
 Whole-body IK (``move_base = True``, the reference's variant) rarely stays inside the
 shipped regions (0.2 x 0.35 m): on door_corridor 0 of 200 seeds did, against 74 of 200
 with the base held at the sample.
+
+Where the scene gives no region for the action (rigid objects and tools usually have
+none), the region is derived from IK reachability in the current world
+(:mod:`smmp_baselines.reach`, ``derive = True``); the goal selection's info says which
+(``region.source``) and gives the region. The baselines move the base with the arm as it
+is before the arm moves (reaching, carrying): for those actions a base pose at which the
+robot, with its arm and what it holds as they are, collides is no base goal
+(``arrival_clear``).
 """
 
 from __future__ import annotations
@@ -24,31 +32,41 @@ import numpy as np
 
 from smmp.errors import SmmpError
 from smmp.ik import IKSettings, solve_ik, weighted_distance
-from smmp.motion import JointGoal
+from smmp.motion import JointGoal, MotionProblem
+from smmp.problem import Region
 from smmp.refine import GoalRequest, GoalSelection
+from smmp.validate import colliding_pair_ids
+
+from smmp_baselines.reach import derive_region, floor_dofs
 
 TIE_WEIGHT = 1e-3  # weighted travel breaks ties of base displacement (m)
 
 
 class RegionGoal:
     def __init__(self, max_solutions: int = 50, max_tries: int = 20000, collision_margin: float = 0.02,
-                 arm_spread: float = 0.5, inside_region: bool = True, move_base: bool = False):
+                 arm_spread: float = 0.5, inside_region: bool = True, move_base: bool = False,
+                 derive: bool = True, derive_goals: int = 30, derive_tries: int = 600, arrival_clear: bool = True):
         self.max_solutions = max_solutions
         self.max_tries = max_tries
         self.collision_margin = collision_margin
         self.arm_spread = arm_spread
         self.inside_region = inside_region
         self.move_base = move_base
+        self.derive = derive
+        self.derive_goals = derive_goals
+        self.derive_tries = derive_tries
+        self.arrival_clear = arrival_clear
 
-    def seed(self, request: GoalRequest, rng: np.random.Generator) -> np.ndarray:
-        """A base pose uniform in the region, the arm near its current values, the object at its goal."""
+    def seed(self, request: GoalRequest, rng: np.random.Generator, region: Region | None = None) -> np.ndarray:
+        """A base pose uniform in the region (default: the scene's), the arm near its
+        current values, the object at its goal."""
         problem = request.problem
         akr = problem.akr
-        region = problem.scene.base_region
+        region = problem.scene.base_region if region is None else region
         lo, hi = akr.compiled.lower, akr.compiled.upper
         q = np.array(problem.q_start, dtype=float)
-        base = region.sample(rng)
-        q[akr.base_dofs[:3]] = base[: len(akr.base_dofs[:3])]
+        fd = floor_dofs(akr)
+        q[fd] = region.sample(rng)[: len(fd)]
         arm = np.asarray(akr.arm_dofs)
         q[arm] = np.clip(q[arm] + rng.normal(0.0, self.arm_spread, len(arm)), lo[arm], hi[arm])
         goal = problem.goal
@@ -58,13 +76,27 @@ class RegionGoal:
                 q[names.index(j)] = v
         return q
 
+    def region_for(self, request: GoalRequest) -> tuple[Region | None, dict, str]:
+        """The action's region (the scene's, else derived), its info, and why there is none."""
+        problem = request.problem
+        region = problem.scene.base_region
+        if region is not None:
+            return region, {"source": "scene", "x": list(region.x), "y": list(region.y), "yaw": list(region.yaw)}, ""
+        if not self.derive:
+            raise SmmpError(f"{problem.action}: the region refiner needs a base-pose region of the object "
+                            "(scene.toml: objects.<name>.regions.reach for pick-akr, .final for place-akr), "
+                            "or derive = true")
+        derived = derive_region(request, goals=self.derive_goals, max_tries=self.derive_tries,
+                                collision_margin=self.collision_margin)
+        why = "" if derived.region is not None else f"no reach region could be derived ({derived.sampling})"
+        return derived.region, derived.info(), why
+
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         problem = request.problem
         akr = problem.akr
-        region = problem.scene.base_region
+        region, region_info, why = self.region_for(request)
         if region is None:
-            raise SmmpError(f"{problem.action}: the region refiner needs a base-pose region of the object "
-                            "(scene.toml: objects.<name>.regions.reach for pick-akr, .final for place-akr)")
+            return GoalSelection((), {"region": region_info}, why_none=why)
         active = np.zeros(akr.nq, bool)
         active[akr.arm_dofs] = True
         if self.move_base:
@@ -73,24 +105,51 @@ class RegionGoal:
             active[akr.object_dofs] = True  # a pose goal for a held object: its joints are free
         grid = problem.scene.grid
         start_xy = problem.q_start[akr.base_dofs[:2]]
+        check_arrival = self.arrival_clear and base_moves_first(problem)
+        fd = floor_dofs(akr)
         rng = request.rng
-        ranked, found, tries = [], 0, 0
+        ranked, found, tries, blocked = [], 0, 0, 0
         while found < self.max_solutions and tries < self.max_tries and not request.deadline.expired():
             tries += 1
-            q0 = self.seed(request, rng)
+            q0 = self.seed(request, rng, region)
+            if check_arrival and not self.move_base and not arrival_clear(problem, q0):
+                blocked += 1
+                continue
             q, ok = solve_ik(akr, problem.goal, q0, IKSettings(), active=active,
                              collision_margin=self.collision_margin, resting=problem.resting_pairs)
             if not ok:
                 continue
-            x, y = q[akr.base_dofs[0]], q[akr.base_dofs[1]]
-            yaw = q[akr.base_dofs[2]] if len(akr.base_dofs) > 2 else None
+            x, y = q[fd[0]], q[fd[1]]
+            yaw = q[fd[2]] if len(fd) > 2 else None
             if self.inside_region and not region.contains(x, y, yaw):
                 continue
             if grid is not None and not grid.reachable(start_xy, np.array([x, y])):
+                continue
+            if check_arrival and self.move_base and not arrival_clear(problem, q):
+                blocked += 1
                 continue
             found += 1
             cost = float(np.linalg.norm(q[akr.base_dofs] - q0[akr.base_dofs])) + \
                 TIE_WEIGHT * weighted_distance(problem.q_start, q, request.weights)
             ranked.append((cost, tries, q))
-        return GoalSelection(tuple(q for _, _, q in sorted(ranked, key=lambda t: t[:2])),
-                             {"solutions": found, "tries": tries})
+        info = {"solutions": found, "tries": tries, "region": region_info}
+        if check_arrival:
+            info["arrival_blocked"] = blocked
+        why_none = "" if ranked else (f"{tries} tries in the region, none held the goal"
+                                      + (f" ({blocked} base poses blocked with the arm as it is)" if blocked else ""))
+        return GoalSelection(tuple(q for _, _, q in sorted(ranked, key=lambda t: t[:2])), info, why_none=why_none)
+
+
+def base_moves_first(problem: MotionProblem) -> bool:
+    """Whether the baselines drive the base to the goal with the arm as it is at the start
+    (reaching, carrying); an opening walk solves the arm at every base waypoint instead."""
+    return problem.akr.obj is None or not isinstance(problem.goal, JointGoal)
+
+
+def arrival_clear(problem: MotionProblem, q: np.ndarray) -> bool:
+    """The robot at ``q``'s base pose, arm (and what it holds) as at the start: collision-free
+    as the validator judges it."""
+    akr = problem.akr
+    arrive = np.array(problem.q_start, dtype=float)
+    arrive[akr.base_dofs] = q[akr.base_dofs]
+    return colliding_pair_ids(akr.compiled, arrive, problem.resting_pairs) is None

@@ -45,7 +45,7 @@ class SmoothResult:
 def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float = 0.03, margin: float = 0.1,
                 slots: int = 6, velocity_weight: float = 1.0, acceleration_weight: float = 2.0,
                 max_step: float = 0.5, max_iterations: int = 50, time_limit: float = 10.0,
-                segment_samples: int = 3, refine_passes: int = 3) -> SmoothResult:
+                segment_samples: int = 3, refine_passes: int = 3, resting: tuple[int, ...] = ()) -> SmoothResult:
     """Optimise ``W0[:, dofs]`` (first and last waypoints pinned); other DoFs stay as in ``W0``.
 
     ``pairs`` is a boolean mask over ``akr.compiled.pair_names``: only those pairs get
@@ -53,6 +53,8 @@ def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float =
     points inside every segment. After a solve the result is checked densely (as the
     validator samples it) on the selected pairs; where it still collides, a sample is
     added and the problem re-solved from there, ``refine_passes`` times at most.
+    ``resting`` pairs (a placed object on its support) keep no safety distance and may
+    touch as the validator allows.
     """
     import time
 
@@ -63,10 +65,11 @@ def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float =
     r = None
     for p in range(refine_passes + 1):
         r = _solve(akr, W, dofs, pairs, seg, d_safe, margin, slots, velocity_weight, acceleration_weight,
-                   max_step, max_iterations, max(1e-3, t_end - time.perf_counter()))
+                   max_step, max_iterations, max(1e-3, t_end - time.perf_counter()), resting)
         if not r.feasible:
             return r
-        hits = dense_hits(akr.compiled, r.waypoints, sampling_resolution(d_safe), pairs=pairs, edge=0.02)
+        hits = dense_hits(akr.compiled, r.waypoints, sampling_resolution(d_safe), pairs=pairs, edge=0.02,
+                          resting=resting)
         if not hits:
             return r
         if p == refine_passes or time.perf_counter() >= t_end:
@@ -78,7 +81,7 @@ def smooth_dofs(akr, W0: np.ndarray, dofs, pairs: np.ndarray, *, d_safe: float =
 
 
 def _solve(akr, W0, dofs, pairs, seg, d_safe, margin, slots, velocity_weight, acceleration_weight, max_step,
-           max_iterations, time_limit) -> SmoothResult:
+           max_iterations, time_limit, resting=()) -> SmoothResult:
     c = akr.compiled
     W0 = np.asarray(W0, float)
     T, nq = W0.shape
@@ -93,7 +96,7 @@ def _solve(akr, W0, dofs, pairs, seg, d_safe, margin, slots, velocity_weight, ac
         W[:, dofs] = x.reshape(T, m)
         return W
 
-    rows = CollisionSlots(c, d_safe, margin, slots, dofs=dofs, pairs=pairs)
+    rows = CollisionSlots(c, d_safe, margin, slots, dofs=dofs, pairs=pairs, resting=resting)
     groups = [collision_group(rows, T, full, range(1, T - 1)),
               collision_between_group(rows, full, [t for t, _ in seg], [a for _, a in seg])]
     lb, ub = waypoint_bounds(T, c.lower[dofs], c.upper[dofs])
