@@ -69,9 +69,9 @@ def test_a_scene_without_regions_gets_derived_ones_in_the_result_info(rigid_bl2)
 def test_a_scene_region_is_used_as_given():
     planner = Planner("kitchen_drawer")
     ap, request = _request(planner, 0, start=planner.sample_start(0))
-    region, info, _ = RegionGoal().region_for(request)
+    region, info, _, other = RegionGoal().region_for(request)
     assert region == ap.problem.scene.base_region == planner.problem.object("drawer").regions["reach"]
-    assert info["source"] == "scene"
+    assert info["source"] == "scene" and other == {}
 
 
 def test_bl2_reaches_the_target_with_the_stick_tip(registry):

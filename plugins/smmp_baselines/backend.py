@@ -54,7 +54,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-
 import pinocchio as pin
 
 from smmp.basegrid import astar, resample_path
@@ -62,7 +61,6 @@ from smmp.goals import joint_indices
 from smmp.ik import IKSettings, solve_ik
 from smmp.motion import (Deadline, Failure, JointGoal, MotionProblem, MotionQuery, MotionResult, PoseGoal, Trajectory,
                          failed)
-
 from smmp.validate import colliding_pair_ids
 
 from smmp_baselines.smoothing import smooth_dofs

@@ -15,7 +15,8 @@ action in the current world, deterministically for the request's seeded generato
    of least weighted travel from the current configuration;
 3. the region is the box spanned by the anchor's neighbours, padded by ``padding_xy``
    metres on each side and ``padding_yaw`` radians at each end of the yaw interval (taken
-   around the anchor's yaw, so a cluster across ±π stays one interval).
+   around the anchor's yaw, so a cluster across ±π stays one interval). A floating base's
+   other joints (height, roll, pitch) get the neighbours' span too, padded alike.
 
 Why a cluster and not the span of every IK base: the core's seeds surround the target at
 every heading, so the span of all bases is a box around the target itself with the whole
@@ -26,7 +27,8 @@ the target, facing it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Mapping
 
 import numpy as np
 
@@ -49,6 +51,8 @@ class DerivedRegion:
     bases: np.ndarray  # (n, 3): x, y, yaw of every IK goal found
     members: tuple[int, ...]  # indices into ``bases`` of the anchor's cluster
     sampling: str  # the goal sampler's report
+    # a floating base's other joints (height, roll, pitch): name -> the cluster's padded span
+    other_joints: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
     def info(self) -> dict:
         r = self.region
@@ -56,6 +60,8 @@ class DerivedRegion:
                "cluster": len(self.members), "sampling": self.sampling}
         if r is not None:
             out.update(x=[round(v, 4) for v in r.x], y=[round(v, 4) for v in r.y], yaw=[round(v, 4) for v in r.yaw])
+        if self.other_joints:
+            out["base_joints"] = {n: [round(v, 4) for v in span] for n, span in self.other_joints.items()}
         return out
 
 
@@ -116,5 +122,24 @@ def derive_region(request: GoalRequest, *, goals: int, max_tries: int, collision
                                         padding_xy=padding_xy, padding_yaw=padding_yaw)
     if len(fd) < 3:
         region = Region(region.x, region.y)
-    return DerivedRegion(region, bases, members, report.describe())
+    return DerivedRegion(region, bases, members, report.describe(),
+                         other_spans(akr, np.array([found[k] for k in members]), padding_xy, padding_yaw))
+
+
+def other_spans(akr, configs: np.ndarray, padding_m: float, padding_rad: float) -> dict[str, tuple[float, float]]:
+    """The span of each base joint outside the floor pose (a floating base's height, roll,
+    pitch) over ``configs``, padded (metres for prismatic joints, radians for the others)
+    and kept within the joint's limits."""
+    c = akr.compiled
+    fd = set(floor_dofs(akr))
+    out = {}
+    for i in akr.base_dofs:
+        if i in fd:
+            continue
+        name = c.joint_names[i]
+        pad = padding_m if akr.tree.joints[name].type == "prismatic" else padding_rad
+        lo = max(float(c.lower[i]), float(configs[:, i].min()) - pad)
+        hi = min(float(c.upper[i]), float(configs[:, i].max()) + pad)
+        out[name] = (lo, hi)
+    return out
 

@@ -28,6 +28,8 @@ robot, with its arm and what it holds as they are, collides is no base goal
 
 from __future__ import annotations
 
+from typing import Mapping
+
 import numpy as np
 
 from smmp.errors import SmmpError
@@ -57,9 +59,11 @@ class RegionGoal:
         self.derive_tries = derive_tries
         self.arrival_clear = arrival_clear
 
-    def seed(self, request: GoalRequest, rng: np.random.Generator, region: Region | None = None) -> np.ndarray:
-        """A base pose uniform in the region (default: the scene's), the arm near its
-        current values, the object at its goal."""
+    def seed(self, request: GoalRequest, rng: np.random.Generator, region: Region | None = None,
+             other_joints: Mapping[str, tuple[float, float]] | None = None) -> np.ndarray:
+        """A base pose uniform in the region (default: the scene's) and in the spans of
+        ``other_joints`` (a floating base's height, roll, pitch; else as they are), the arm
+        near its current values, the object at its goal."""
         problem = request.problem
         akr = problem.akr
         region = problem.scene.base_region if region is None else region
@@ -67,6 +71,8 @@ class RegionGoal:
         q = np.array(problem.q_start, dtype=float)
         fd = floor_dofs(akr)
         q[fd] = region.sample(rng)[: len(fd)]
+        for name, span in (other_joints or {}).items():
+            q[akr.compiled.joint_names.index(name)] = rng.uniform(*span)
         arm = np.asarray(akr.arm_dofs)
         q[arm] = np.clip(q[arm] + rng.normal(0.0, self.arm_spread, len(arm)), lo[arm], hi[arm])
         goal = problem.goal
@@ -76,12 +82,13 @@ class RegionGoal:
                 q[names.index(j)] = v
         return q
 
-    def region_for(self, request: GoalRequest) -> tuple[Region | None, dict, str]:
-        """The action's region (the scene's, else derived), its info, and why there is none."""
+    def region_for(self, request: GoalRequest) -> tuple[Region | None, dict, str, dict]:
+        """The action's region (the scene's, else derived), its info, why there is none, and
+        the spans of a floating base's other joints (derived regions only)."""
         problem = request.problem
         region = problem.scene.base_region
         if region is not None:
-            return region, {"source": "scene", "x": list(region.x), "y": list(region.y), "yaw": list(region.yaw)}, ""
+            return region, {"source": "scene", "x": list(region.x), "y": list(region.y), "yaw": list(region.yaw)}, "", {}
         if not self.derive:
             raise SmmpError(f"{problem.action}: the region refiner needs a base-pose region of the object "
                             "(scene.toml: objects.<name>.regions.reach for pick-akr, .final for place-akr), "
@@ -89,12 +96,12 @@ class RegionGoal:
         derived = derive_region(request, goals=self.derive_goals, max_tries=self.derive_tries,
                                 collision_margin=self.collision_margin)
         why = "" if derived.region is not None else f"no reach region could be derived ({derived.sampling})"
-        return derived.region, derived.info(), why
+        return derived.region, derived.info(), why, dict(derived.other_joints)
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         problem = request.problem
         akr = problem.akr
-        region, region_info, why = self.region_for(request)
+        region, region_info, why, other_joints = self.region_for(request)
         if region is None:
             return GoalSelection((), {"region": region_info}, why_none=why)
         active = np.zeros(akr.nq, bool)
@@ -111,7 +118,7 @@ class RegionGoal:
         ranked, found, tries, blocked = [], 0, 0, 0
         while found < self.max_solutions and tries < self.max_tries and not request.deadline.expired():
             tries += 1
-            q0 = self.seed(request, rng, region)
+            q0 = self.seed(request, rng, region, other_joints)
             if check_arrival and not self.move_base and not arrival_clear(problem, q0):
                 blocked += 1
                 continue
