@@ -69,9 +69,9 @@ def test_a_scene_without_regions_gets_derived_ones_in_the_result_info(rigid_bl2)
 def test_a_scene_region_is_used_as_given():
     planner = Planner("kitchen_drawer")
     ap, request = _request(planner, 0, start=planner.sample_start(0))
-    region, info, _, other = RegionGoal().region_for(request)
-    assert region == ap.problem.scene.base_region == planner.problem.object("drawer").regions["reach"]
-    assert info["source"] == "scene" and other == {}
+    sampling = RegionGoal().region_for(request)
+    assert sampling.region == ap.problem.scene.base_region == planner.problem.object("drawer").regions["reach"]
+    assert sampling.info["source"] == "scene" and sampling.other_joints == {} and sampling.arms is None
 
 
 def test_bl2_reaches_the_target_with_the_stick_tip(registry):
@@ -162,3 +162,40 @@ def test_an_object_held_with_a_chain_is_placed_by_arm_ik_along_its_path(tmp_path
     walk = place.info["backend"]["place_walk"]
     assert walk["steps_done"] == walk["steps"]
     assert place.info["validation"]["chain_error"] < 5e-3  # the cart stayed on the floor, upright
+
+
+def test_a_floating_base_gets_the_span_of_its_height_roll_and_pitch():
+    from smmp.kinematics.akr import build_robot_akr
+    from smmp.robot import robot_by_name
+    from smmp_baselines.reach import floor_dofs, other_spans
+
+    akr = build_robot_akr(robot_by_name("aerial_manipulator"))
+    names = akr.compiled.joint_names
+    assert [names[i] for i in floor_dofs(akr)] == ["base_x", "base_y", "base_yaw"]
+    configs = np.zeros((3, akr.nq))
+    z, pitch = names.index("base_z"), names.index("base_pitch")
+    configs[:, z] = [0.9, 1.0, 1.2]
+    configs[:, pitch] = [-0.1, 0.0, 0.05]
+    spans = other_spans(akr, configs, padding_m=0.05, padding_rad=0.1)
+    assert set(spans) == {"base_z", "base_roll", "base_pitch"}
+    assert spans["base_z"] == pytest.approx((0.85, 1.25)) and spans["base_pitch"] == pytest.approx((-0.2, 0.15))
+
+
+def test_bl2_lifts_the_load_along_the_base_path_where_the_arm_as_it_is_collides(tmp_path, registry):
+    """table_b 0.2 m higher than table_a: carried as picked, the hand drives into it. BL2
+    optimises the arm along the base path (the paper's per-waypoint collision avoidance)."""
+    import shutil
+
+    from smmp.locate import find_problem
+
+    shutil.copytree(find_problem("rigid_pick_place"), tmp_path / "tall")
+    scene = tmp_path / "tall" / "scene.toml"
+    text = scene.read_text()
+    text = text.replace('size = [0.6, 0.6, 0.6]\nxyz = [1.2, 1.0, 0.3]', 'size = [0.6, 0.6, 0.8]\nxyz = [1.2, 1.0, 0.4]')
+    text = text.replace("xyz = [1.2, 1.0, 0.66]", "xyz = [1.2, 1.0, 0.86]")
+    assert "0.86" in text and "0.8]" in text
+    scene.write_text(text)
+    result = plan(tmp_path / "tall", registry, "bl2")
+    assert result.success, result.failure_reason
+    optimised = result.steps[1].info["backend"]["carry_arm_optimisation"]
+    assert optimised["colliding_segments"] > 0 and optimised["collision_free"]

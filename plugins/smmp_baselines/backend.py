@@ -32,7 +32,10 @@ Both plan the mobile base and the manipulator separately, never in the joint A-S
   with the arm holding the object as it is (A* + smoothing, the robot and the object it
   holds vs the static scene, resting contact with the goal's support allowed); then the
   arm alone, base fixed, places it: trajectory optimisation of the arm joints against
-  every pair, from the carrying pose to the refiner's IK solution. An object whose root
+  every pair, from the carrying pose to the refiner's IK solution. BL1 models neither the
+  load's pairs; BL2 does, and where that motion collides it optimises the arm joints of
+  every waypoint along the fixed base path (per-waypoint collision avoidance of the
+  manipulator and the load, as the paper describes BL2). An object whose root
   keeps a chain constraint while held (a ``planar`` root pushed along the floor) is
   placed by arm IK at every waypoint instead (base fixed), along the straight line of its
   goal link from where the base left it to its goal pose, so that the chain holds.
@@ -61,7 +64,8 @@ from smmp.goals import joint_indices
 from smmp.ik import IKSettings, solve_ik
 from smmp.motion import (Deadline, Failure, JointGoal, MotionProblem, MotionQuery, MotionResult, PoseGoal, Trajectory,
                          failed)
-from smmp.validate import colliding_pair_ids
+from smmp.optim.rows import dense_hits
+from smmp.validate import colliding_pair_ids, sampling_resolution
 
 from smmp_baselines.smoothing import smooth_dofs
 from smmp_baselines.steps import walk
@@ -158,9 +162,17 @@ class BaselineBackend:
             todo.extend(j.child for j in tree.child_joints(link) if j.type == "fixed")
         return out
 
+    def _clear(self, problem: MotionProblem, W: np.ndarray, pairs: np.ndarray | None = None) -> bool:
+        """No collision on ``pairs`` (default: all) at the validator's dense samples."""
+        return not dense_hits(problem.akr.compiled, W, sampling_resolution(self._d_safe(problem)), pairs=pairs,
+                              resting=problem.resting_pairs)
+
     def _base_path(self, problem: MotionProblem, q_from: np.ndarray, base_goal: np.ndarray, pairs: np.ndarray,
-                   deadline: Deadline, info: dict, what: str) -> np.ndarray:
-        """A* + smoothing of the base from ``q_from`` to ``base_goal``; other DoFs as in ``q_from``."""
+                   deadline: Deadline, info: dict, what: str, keep_clear: bool = False) -> np.ndarray:
+        """A* + smoothing of the base from ``q_from`` to ``base_goal``; other DoFs as in ``q_from``.
+        The smoothed path replaces A*'s when the optimiser ends feasible, or (``keep_clear``)
+        when it is at least collision-free on ``pairs``: the ends of a carry may lie closer
+        than d_safe to the scene (an object set on its stand), which no optimiser can change."""
         akr = problem.akr
         s = self.settings
         bd = np.asarray(akr.base_dofs)
@@ -183,9 +195,10 @@ class BaselineBackend:
             r = smooth_dofs(akr, W, bd, pairs, d_safe=self._d_safe(problem), max_iterations=s.smooth_iterations,
                             time_limit=min(10.0, max(0.1, 0.3 * deadline.remaining())),
                             resting=problem.resting_pairs)
-            info[f"{what}_smoothing"] = {"status": r.status, "feasible": r.feasible, "iterations": r.iterations,
-                                         "max_violation": round(float(r.max_violation), 6)}
-            if r.feasible:
+            keep = r.feasible or (keep_clear and self._clear(problem, r.waypoints, pairs))
+            info[f"{what}_smoothing"] = {"status": r.status, "feasible": r.feasible, "kept": keep,
+                                         "iterations": r.iterations, "max_violation": round(float(r.max_violation), 6)}
+            if keep:
                 W = r.waypoints
         W[0] = q_from
         return W
@@ -224,13 +237,35 @@ class BaselineBackend:
         bd = np.asarray(akr.base_dofs)
         # the robot and (BL2) the object it carries against the static scene
         pairs = akr.compiled.static_pair_mask() & self._modelled(akr)
-        W1 = self._base_path(problem, problem.q_start, np.asarray(query.q_goal, float)[bd], pairs, deadline, info,
-                             "carry")
+        base_goal = np.asarray(query.q_goal, float)[bd]
+        W1 = self._base_path(problem, problem.q_start, base_goal, pairs, deadline, info, "carry", keep_clear=True)
+        if self.settings.variant == "bl2" and akr.chain_dim == 0 and not info.get("carry_smoothing", {}).get(
+                "kept", True):
+            # the load or the arm as it is cannot clear the scene along any base path: smooth the
+            # base body's path alone; the arm is optimised along it below
+            W1 = self._base_path(problem, problem.q_start, base_goal, akr.compiled.static_pair_mask(self._base_links(akr)),
+                                 deadline, info, "carry_base", keep_clear=True)
         if akr.chain_dim > 0:
-            W2 = self._place_walk(problem, W1[-1], query, deadline, info)
-        else:
-            W2 = self._arm_motion(problem, W1, query, deadline, info)
-        return np.vstack([W1, W2[1:]])
+            return np.vstack([W1, self._place_walk(problem, W1[-1], query, deadline, info)[1:]])
+        W = np.vstack([W1, self._arm_motion(problem, W1, query, deadline, info)[1:]])
+        if self.settings.variant == "bl1":
+            return W
+        # BL2 optimises the arm (and with it the load) along the base path where the arm as
+        # it is collides: the base path stays, the arm joints of every waypoint are free
+        hits = dense_hits(akr.compiled, W, sampling_resolution(self._d_safe(problem)), resting=problem.resting_pairs)
+        if not hits or deadline.expired():
+            return W
+        ad = np.asarray(akr.arm_dofs)
+        r = smooth_dofs(akr, W, ad, np.ones(len(akr.compiled.pair_names), bool), d_safe=self._d_safe(problem),
+                        max_iterations=self.settings.smooth_iterations,
+                        time_limit=min(10.0, max(0.1, deadline.remaining())), resting=problem.resting_pairs)
+        # the goal configuration keeps only the goal margin (2 cm), less than d_safe: the
+        # optimised motion is kept when it is feasible or at least collision-free
+        clear = r.feasible or self._clear(problem, r.waypoints)
+        info["carry_arm_optimisation"] = {"colliding_segments": len(hits), "status": r.status, "feasible": r.feasible,
+                                          "collision_free": clear, "iterations": r.iterations,
+                                          "max_violation": round(float(r.max_violation), 6)}
+        return r.waypoints if clear else W
 
     def _arm_motion(self, problem: MotionProblem, W1: np.ndarray, query: MotionQuery, deadline: Deadline,
                     info: dict) -> np.ndarray:

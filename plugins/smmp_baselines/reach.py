@@ -53,6 +53,7 @@ class DerivedRegion:
     sampling: str  # the goal sampler's report
     # a floating base's other joints (height, roll, pitch): name -> the cluster's padded span
     other_joints: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    arms: np.ndarray | None = None  # (len(members), arm DoFs): the cluster's arm poses (IK witnesses)
 
     def info(self) -> dict:
         r = self.region
@@ -122,8 +123,9 @@ def derive_region(request: GoalRequest, *, goals: int, max_tries: int, collision
                                         padding_xy=padding_xy, padding_yaw=padding_yaw)
     if len(fd) < 3:
         region = Region(region.x, region.y)
-    return DerivedRegion(region, bases, members, report.describe(),
-                         other_spans(akr, np.array([found[k] for k in members]), padding_xy, padding_yaw))
+    cluster = np.array([found[k] for k in members])
+    return DerivedRegion(region, bases, members, report.describe(), other_spans(akr, cluster, padding_xy, padding_yaw),
+                         cluster[:, akr.arm_dofs])
 
 
 def other_spans(akr, configs: np.ndarray, padding_m: float, padding_rad: float) -> dict[str, tuple[float, float]]:

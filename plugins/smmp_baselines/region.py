@@ -20,15 +20,15 @@ with the base held at the sample.
 Where the scene gives no region for the action (rigid objects and tools usually have
 none), the region is derived from IK reachability in the current world
 (:mod:`smmp_baselines.reach`, ``derive = True``); the goal selection's info says which
-(``region.source``) and gives the region. The baselines move the base with the arm as it
-is before the arm moves (reaching, carrying): for those actions a base pose at which the
-robot, with its arm and what it holds as they are, collides is no base goal
-(``arrival_clear``).
+(``region.source``) and gives the region. A reach moves the base with the arm as it is
+before the arm moves: for a pick, a base pose at which the robot with its arm as it is
+collides is no base goal (``arrival_clear``).
 """
 
 from __future__ import annotations
 
-from typing import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -42,6 +42,19 @@ from smmp.validate import colliding_pair_ids
 from smmp_baselines.reach import derive_region, floor_dofs
 
 TIE_WEIGHT = 1e-3  # weighted travel breaks ties of base displacement (m)
+
+
+@dataclass(frozen=True, eq=False)
+class RegionSampling:
+    """Where a refiner samples base goals: the region (None: none could be had, see
+    ``why_none``), what to report about it, and for a derived region the spans of a
+    floating base's other joints and the arm poses of the IK goals it came from."""
+
+    region: Region | None
+    info: Mapping[str, Any]
+    why_none: str = ""
+    other_joints: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    arms: np.ndarray | None = None
 
 
 class RegionGoal:
@@ -59,22 +72,23 @@ class RegionGoal:
         self.derive_tries = derive_tries
         self.arrival_clear = arrival_clear
 
-    def seed(self, request: GoalRequest, rng: np.random.Generator, region: Region | None = None,
-             other_joints: Mapping[str, tuple[float, float]] | None = None) -> np.ndarray:
-        """A base pose uniform in the region (default: the scene's) and in the spans of
-        ``other_joints`` (a floating base's height, roll, pitch; else as they are), the arm
-        near its current values, the object at its goal."""
+    def seed(self, request: GoalRequest, rng: np.random.Generator, sampling: "RegionSampling | None" = None) -> np.ndarray:
+        """A base pose uniform in the region (default: the scene's) and in the spans of a
+        floating base's other joints (derived regions; else they stay as they are), the arm
+        near its current values (derived regions: near one of the cluster's arm poses,
+        drawn uniformly), the object at its goal."""
         problem = request.problem
         akr = problem.akr
-        region = problem.scene.base_region if region is None else region
+        sampling = sampling or RegionSampling(problem.scene.base_region, {})
         lo, hi = akr.compiled.lower, akr.compiled.upper
         q = np.array(problem.q_start, dtype=float)
         fd = floor_dofs(akr)
-        q[fd] = region.sample(rng)[: len(fd)]
-        for name, span in (other_joints or {}).items():
+        q[fd] = sampling.region.sample(rng)[: len(fd)]
+        for name, span in sampling.other_joints.items():
             q[akr.compiled.joint_names.index(name)] = rng.uniform(*span)
         arm = np.asarray(akr.arm_dofs)
-        q[arm] = np.clip(q[arm] + rng.normal(0.0, self.arm_spread, len(arm)), lo[arm], hi[arm])
+        centre = q[arm] if sampling.arms is None else sampling.arms[rng.integers(len(sampling.arms))]
+        q[arm] = np.clip(centre + rng.normal(0.0, self.arm_spread, len(arm)), lo[arm], hi[arm])
         goal = problem.goal
         if isinstance(goal, JointGoal):
             names = akr.compiled.joint_names
@@ -82,13 +96,14 @@ class RegionGoal:
                 q[names.index(j)] = v
         return q
 
-    def region_for(self, request: GoalRequest) -> tuple[Region | None, dict, str, dict]:
-        """The action's region (the scene's, else derived), its info, why there is none, and
-        the spans of a floating base's other joints (derived regions only)."""
+    def region_for(self, request: GoalRequest) -> "RegionSampling":
+        """Where the action's base goals are sampled: the scene's region, else one derived
+        from IK reachability (or none, and why)."""
         problem = request.problem
         region = problem.scene.base_region
         if region is not None:
-            return region, {"source": "scene", "x": list(region.x), "y": list(region.y), "yaw": list(region.yaw)}, "", {}
+            return RegionSampling(region, {"source": "scene", "x": list(region.x), "y": list(region.y),
+                                           "yaw": list(region.yaw)})
         if not self.derive:
             raise SmmpError(f"{problem.action}: the region refiner needs a base-pose region of the object "
                             "(scene.toml: objects.<name>.regions.reach for pick-akr, .final for place-akr), "
@@ -96,14 +111,15 @@ class RegionGoal:
         derived = derive_region(request, goals=self.derive_goals, max_tries=self.derive_tries,
                                 collision_margin=self.collision_margin)
         why = "" if derived.region is not None else f"no reach region could be derived ({derived.sampling})"
-        return derived.region, derived.info(), why, dict(derived.other_joints)
+        return RegionSampling(derived.region, derived.info(), why, dict(derived.other_joints), derived.arms)
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         problem = request.problem
         akr = problem.akr
-        region, region_info, why, other_joints = self.region_for(request)
+        sampling = self.region_for(request)
+        region, region_info = sampling.region, sampling.info
         if region is None:
-            return GoalSelection((), {"region": region_info}, why_none=why)
+            return GoalSelection((), {"region": region_info}, why_none=sampling.why_none)
         active = np.zeros(akr.nq, bool)
         active[akr.arm_dofs] = True
         if self.move_base:
@@ -112,13 +128,18 @@ class RegionGoal:
             active[akr.object_dofs] = True  # a pose goal for a held object: its joints are free
         grid = problem.scene.grid
         start_xy = problem.q_start[akr.base_dofs[:2]]
-        check_arrival = self.arrival_clear and base_moves_first(problem)
+        check_arrival = self.arrival_clear and problem.akr.obj is None  # a reach: the arm moves after the base
         fd = floor_dofs(akr)
         rng = request.rng
-        ranked, found, tries, blocked = [], 0, 0, 0
+        footprint = problem.scene.footprint
+        ranked, found, tries, blocked, base_blocked = [], 0, 0, 0, 0
         while found < self.max_solutions and tries < self.max_tries and not request.deadline.expired():
             tries += 1
-            q0 = self.seed(request, rng, region, other_joints)
+            q0 = self.seed(request, rng, sampling)
+            heading = q0[fd[2]] if len(fd) > 2 else 0.0
+            if footprint is not None and not self.move_base and not footprint.free(q0[fd[0]], q0[fd[1]], heading):
+                base_blocked += 1  # the base body itself in an obstacle: no arm IK can help
+                continue
             if check_arrival and not self.move_base and not arrival_clear(problem, q0):
                 blocked += 1
                 continue
@@ -139,7 +160,7 @@ class RegionGoal:
             cost = float(np.linalg.norm(q[akr.base_dofs] - q0[akr.base_dofs])) + \
                 TIE_WEIGHT * weighted_distance(problem.q_start, q, request.weights)
             ranked.append((cost, tries, q))
-        info = {"solutions": found, "tries": tries, "region": region_info}
+        info = {"solutions": found, "tries": tries, "base_blocked": base_blocked, "region": region_info}
         if check_arrival:
             info["arrival_blocked"] = blocked
         why_none = "" if ranked else (f"{tries} tries in the region, none held the goal"
@@ -147,15 +168,9 @@ class RegionGoal:
         return GoalSelection(tuple(q for _, _, q in sorted(ranked, key=lambda t: t[:2])), info, why_none=why_none)
 
 
-def base_moves_first(problem: MotionProblem) -> bool:
-    """Whether the baselines drive the base to the goal with the arm as it is at the start
-    (reaching, carrying); an opening walk solves the arm at every base waypoint instead."""
-    return problem.akr.obj is None or not isinstance(problem.goal, JointGoal)
-
-
 def arrival_clear(problem: MotionProblem, q: np.ndarray) -> bool:
-    """The robot at ``q``'s base pose, arm (and what it holds) as at the start: collision-free
-    as the validator judges it."""
+    """The robot at ``q``'s base pose, its arm (and a tool it holds) as at the start:
+    collision-free as the validator judges it."""
     akr = problem.akr
     arrive = np.array(problem.q_start, dtype=float)
     arrive[akr.base_dofs] = q[akr.base_dofs]
