@@ -26,8 +26,8 @@ def registry():
     return default_registry()
 
 
-def plan(problem, registry, method, seed=0, start=None):
-    stack = stack_from_dict({"method": method, "refiner": QUICK_REFINER}, registry, "test")
+def plan(problem, registry, method, seed=0, start=None, refiner=QUICK_REFINER):
+    stack = stack_from_dict({"method": method, "refiner": refiner}, registry, "test")
     return Planner(problem, stack=stack, settings=PlanningSettings(time_budget=30.0), registry=registry).plan(
         seed=seed, start=start)
 
@@ -75,7 +75,7 @@ def test_a_scene_region_is_used_as_given():
 
 
 def test_bl2_reaches_the_target_with_the_stick_tip(registry):
-    result = plan("stick_tool_1", registry, "bl2")
+    result = plan("stick_tool_1", registry, "bl2", refiner={})  # the method as compare runs it
     assert result.success, result.failure_reason
     place = result.steps[1]
     assert place.action.param == "at_target" and place.info["refiner"]["region"]["source"].startswith("derived")

@@ -260,8 +260,9 @@ class BaselineBackend:
                         max_iterations=self.settings.smooth_iterations,
                         time_limit=min(10.0, max(0.1, deadline.remaining())), resting=problem.resting_pairs)
         # the goal configuration keeps only the goal margin (2 cm), less than d_safe: the
-        # optimised motion is kept when it is feasible or at least collision-free
-        clear = r.feasible or self._clear(problem, r.waypoints)
+        # optimised motion is kept when it is collision-free as the validator samples it
+        # (the optimiser's own "feasible" is judged at its samples only)
+        clear = self._clear(problem, r.waypoints)
         info["carry_arm_optimisation"] = {"colliding_segments": len(hits), "status": r.status, "feasible": r.feasible,
                                           "collision_free": clear, "iterations": r.iterations,
                                           "max_violation": round(float(r.max_violation), 6)}
