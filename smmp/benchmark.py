@@ -9,6 +9,8 @@ compared on identical starts.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import json
 import os
 import re
@@ -16,20 +18,80 @@ import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, Iterable
+from typing import TYPE_CHECKING, Callable, Iterable, Mapping
 
 from smmp.errors import SmmpError
 from smmp.outputs import write_atomic
 
 if TYPE_CHECKING:
     from smmp.actions import PlanningSettings
+    from smmp.registry import Registry
+    from smmp.stack import Stack
 
 TRIALS_FILE = "trials.jsonl"
 TORN_SUFFIX = ".torn"  # lines of trials.jsonl that were cut short, moved aside
-SUMMARY_FIELDS = ["problem", "method", "trials", "successes", "success_rate", "time_median_s", "time_p90_s",
+SUMMARY_FIELDS = ["problem", "method", "config", "trials", "successes", "success_rate", "time_median_s", "time_p90_s",
                   "base_effort_median_m", "arm_effort_median_rad", "failures"]
+
+
+#: What each part of a trial's configuration (:func:`trial_config`) covers, in words.
+CONFIG_PARTS = {
+    "stack": "the stack's components or parameters",
+    "problem": "the problem folder's contents",
+    "smmp": "the smmp version",
+    "plugins": "the versions of the stack's plugins",
+    "settings": "the planning settings (time budget, goal tries, ...)",
+}
+
+
+def _digest(data) -> str:
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=list)
+    return "sha256:" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def trial_config(problem_hash: str, stack: Stack, settings: PlanningSettings, seed: int,
+                 registry: Registry) -> dict[str, str]:
+    """Everything that determines a trial: ``{part: value}`` for the resolved stack (every
+    component and parameter, not its name), the problem folder's content hash
+    (:func:`smmp.locate.scene_hash`), the smmp version, the distributions of the plugins
+    providing the stack's components and the planning settings; ``hash`` over those parts
+    (the configuration a table groups by, the same for every seed) and ``trial`` over the
+    hash and the seed (what a resumed run compares)."""
+    from smmp import __version__
+
+    dists = {registry.distribution(registry.component(kind, choice.name).plugin)
+             for kind, choice in stack.choices.items()}
+    parts = {"stack": _digest({k: v for k, v in stack.to_dict().items() if k != "name"}),
+             "problem": problem_hash, "smmp": __version__,
+             "plugins": ", ".join(sorted(d for d in dists if d and not d.startswith("smmp "))),
+             "settings": _digest(dataclasses.asdict(settings))}
+    config = _digest(parts)
+    return {"hash": config, "trial": _digest({"config": config, "seed": seed}), **parts}
+
+
+def _config(row: Mapping) -> Mapping:
+    config = row.get("config")
+    return config if isinstance(config, dict) else {}
+
+
+def config_hash(row: Mapping) -> str:
+    """The configuration a trials.jsonl row was planned under ("" for rows of an older smmp)."""
+    return str(_config(row).get("hash", ""))
+
+
+def trial_hash(row: Mapping) -> str:
+    """The configuration hash of a row together with its seed ("" for rows of an older smmp)."""
+    return str(_config(row).get("trial", ""))
+
+
+def config_changes(old: Mapping, new: Mapping) -> str:
+    """In words, which parts of a trial's configuration differ between ``old`` and ``new``."""
+    if "hash" not in old:
+        return "the old rows record no configuration (written by an older smmp)"
+    changed = [what for part, what in CONFIG_PARTS.items() if old.get(part) != new.get(part)]
+    return ", ".join(changed) or "the configuration hash"
 
 
 @dataclass(frozen=True)
@@ -38,10 +100,19 @@ class Trial:
     stack_name: str
     seed: int
     name: str = ""  # the problem's name (scene.toml ``name``); default: the folder's name
+    config: Mapping[str, str] = field(default_factory=dict, hash=False)  # trial_config(...)
 
     @property
     def key(self) -> tuple[str, str, int]:
         return (self.name or Path(self.problem).name, self.stack_name, self.seed)
+
+    @property
+    def config_hash(self) -> str:
+        return str(self.config.get("hash", ""))
+
+    @property
+    def trial_hash(self) -> str:
+        return str(self.config.get("trial", ""))
 
 
 def row_key(row) -> tuple[str, str, int] | None:
@@ -105,19 +176,38 @@ def repair_trials(out_dir: Path) -> str:
 
 
 def load_rows(out_dir: Path) -> list[dict]:
-    """The trial rows of ``trials.jsonl``, one per (problem, method, seed) (the last written
-    wins); torn lines are skipped (:func:`repair_trials` moves them aside)."""
+    """The trial rows of ``trials.jsonl``, one per (problem, method, seed, configuration
+    hash) (the last written wins); torn lines are skipped (:func:`repair_trials` moves them
+    aside). Rows of other configurations of a trial stay: filter by :func:`config_hash`."""
     path = out_dir / TRIALS_FILE
-    rows: dict[tuple[str, str, int], dict] = {}
+    rows: dict[tuple, dict] = {}
     if path.exists():
         for line in _parse_lines(path.read_bytes())[0]:
             row = json.loads(line)
-            rows[row_key(row)] = row
+            rows[(*row_key(row), config_hash(row))] = row
     return list(rows.values())
 
 
-def finished_keys(out_dir: Path) -> set[tuple[str, str, int]]:
-    return {row_key(r) for r in load_rows(out_dir)}
+def plan_resume(trials: Iterable[Trial], rows: list[dict]) -> tuple[list[Trial], int, list[str]]:
+    """(the trials to run, how many are done, what to say): a trial is done when a row of
+    its key has its configuration hash; a trial whose rows all have another configuration
+    is re-planned, and the lines say how many of which stack, and what changed."""
+    by_key: dict[tuple, list[dict]] = {}
+    for r in rows:
+        by_key.setdefault(row_key(r), []).append(r)
+    todo, done, changed = [], 0, {}
+    for t in trials:
+        old = by_key.get(t.key, [])
+        if any(trial_hash(r) == t.trial_hash for r in old):
+            done += 1
+            continue
+        todo.append(t)
+        if old:
+            why = config_changes(_config(old[-1]), t.config)
+            changed[(t.stack_name, why)] = changed.get((t.stack_name, why), 0) + 1
+    notes = [f"{n} trial(s) of stack {name} re-planned: configuration changed ({why})"
+             for (name, why), n in changed.items()]
+    return todo, done, notes
 
 
 def summary_row(result: dict) -> dict:
@@ -152,7 +242,8 @@ def run_trial(trial: Trial, stack_spec: dict, settings: PlanningSettings) -> dic
         return failed_trial(trial, str(exc))
 
 
-def _store(out_dir: Path, result: dict) -> dict:
+def _store(out_dir: Path, trial: Trial, result: dict) -> dict:
+    result = {**result, "config": dict(trial.config)}
     row = summary_row(result)
     detail = out_dir / "results" / row["problem"] / row["method"] / f"seed-{row['seed']}.json"
     write_atomic(detail, json.dumps(result))
@@ -187,12 +278,13 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
     repaired = repair_trials(out_dir)
     if repaired:
         say(repaired)
-    done = finished_keys(out_dir)
-    todo = [t for t in trials if t.key not in done]
+    todo, done, notes = plan_resume(trials, load_rows(out_dir))
     total = len(todo)
     rows: list[dict] = []
-    if len(done):
-        say(f"resuming: {len(done)} trials already in {out_dir / TRIALS_FILE}, {total} to run")
+    if done:
+        say(f"resuming: {done} trials already in {out_dir / TRIALS_FILE}, {total} to run")
+    for note in notes:
+        say(note)
     t0 = time.perf_counter()
 
     def report(row):
@@ -205,7 +297,7 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
 
     if jobs <= 1:
         for t in todo:
-            report(_store(out_dir, run_trial(t, stacks[t.stack_name], settings)))
+            report(_store(out_dir, t, run_trial(t, stacks[t.stack_name], settings)))
         return rows
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         futures = {pool.submit(run_trial, t, stacks[t.stack_name], settings): t for t in todo}
@@ -215,7 +307,7 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
                 result = fut.result()
             except Exception as exc:  # a crashed worker: recorded as a failed trial
                 result = failed_trial(t, f"crash: {type(exc).__name__}: {exc}", kind="crash")
-            report(_store(out_dir, result))
+            report(_store(out_dir, t, result))
     return rows
 
 
@@ -240,18 +332,31 @@ def _failure_kinds(rows: list[dict]) -> dict[str, int]:
     return kinds
 
 
+def config_label(method: str, config: str) -> str:
+    """The table's name of one configuration of ``method`` when it has several."""
+    return f"{method} @{config.removeprefix('sha256:')[:8] or 'unhashed'}"
+
+
 def summarise(rows: list[dict]) -> list[dict]:
-    """One row per (problem, method): success rate and medians (efforts over successes)."""
-    groups: dict[tuple[str, str], list[dict]] = {}
+    """One row per (problem, method, configuration hash): success rate and medians (efforts
+    over successes). Rows of two configurations never mix: a name with several in ``rows``
+    gets one line per configuration, labelled ``NAME @HASH`` (:func:`config_label`)."""
+    groups: dict[tuple[str, str, str], list[dict]] = {}
     for r in rows:
-        groups.setdefault((r["problem"], r["method"]), []).append(r)
+        groups.setdefault((r["problem"], r["method"], config_hash(r)), []).append(r)
+    configs: dict[tuple[str, str], int] = {}
+    for problem, method, _ in groups:
+        configs[(problem, method)] = configs.get((problem, method), 0) + 1
     out = []
-    for (problem, method), rs in groups.items():
+    for (problem, name, config), rs in groups.items():
+        several = configs[(problem, name)]
+        method = config_label(name, config) if several > 1 else name
         ok = [r for r in rs if r["success"]]
         times = [r["planning_time_s"] for r in rs]
         reasons = _failure_kinds(rs)
         out.append({
-            "problem": problem, "method": method, "trials": len(rs), "successes": len(ok),
+            "problem": problem, "method": method, "config": config, "configurations": several,
+            "trials": len(rs), "successes": len(ok),
             "success_rate": len(ok) / len(rs),
             "time_median_s": _median(times), "time_p90_s": _p90(times),
             "base_effort_median_m": _median([r["base_effort_m"] for r in ok]),
@@ -262,6 +367,8 @@ def summarise(rows: list[dict]) -> list[dict]:
 
 
 def format_table(summary: list[dict]) -> str:
+    """The Markdown table of :func:`summarise`; a note under it when a name has several
+    configurations."""
     head = ("| problem | method | trials | success | time median (s) | time p90 (s) | base effort (m) "
             "| arm effort (rad) | failures |\n|---|---|---|---|---|---|---|---|---|")
     lines = [head]
@@ -269,6 +376,9 @@ def format_table(summary: list[dict]) -> str:
         lines.append(f"| {s['problem']} | {s['method']} | {s['trials']} | {100 * s['success_rate']:.0f}% "
                      f"| {s['time_median_s']:.2f} | {s['time_p90_s']:.2f} | {s['base_effort_median_m']:.2f} "
                      f"| {s['arm_effort_median_rad']:.2f} | {s['failures']} |")
+    if any(s.get("configurations", 1) > 1 for s in summary):
+        lines.append("\nNAME @HASH: rows of one name planned under several configurations (stack, problem, "
+                     "settings or versions), one line each; they are never pooled.")
     return "\n".join(lines)
 
 

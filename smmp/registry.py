@@ -40,6 +40,8 @@ class Registry:
         for plugin_name, items in self._call("smmp_scene_families"):
             for family in items:
                 self._add(self.families, with_plugin(family, plugin_name), plugin_name)
+        self._distributions = {pm.get_name(plugin): f"{dist.project_name} {dist.version}"
+                               for plugin, dist in pm.list_plugin_distinfo()}
 
     def _call(self, hook_name: str) -> Iterable[tuple[str, list]]:
         hook = getattr(self.pm.hook, hook_name)
@@ -52,6 +54,11 @@ class Registry:
             other = table[item.name].plugin
             raise SmmpError(f"plugins {other!r} and {plugin_name!r} both provide {item.name!r}")
         table[item.name] = item
+
+    def distribution(self, plugin_name: str) -> str:
+        """``NAME VERSION`` of the installed distribution that provides plugin ``plugin_name``
+        ("" for a plugin registered directly, as tests do)."""
+        return self._distributions.get(plugin_name, "")
 
     def component(self, kind: str, name: str, where: str = "") -> Component:
         table = self.components[kind]

@@ -101,14 +101,15 @@ def stack_specs(args, registry) -> dict[str, dict]:
             variants = [(f"{n}[{kind}={c}]", {**d, kind: {"name": c}}) for n, d in variants
                         for c in names.split(",")]
         for vname, vdata in variants:
-            stack_from_dict(vdata, registry, where)  # reject bad names and values before running anything
-            specs[vname] = {"data": vdata, "where": where}
+            # reject bad names and values before running anything
+            specs[vname] = {"data": vdata, "where": where, "stack": stack_from_dict(vdata, registry, where)}
     return specs
 
 
 def run(args) -> int:
-    from smmp.benchmark import (SUMMARY_FIELDS, Trial, format_table, load_rows, row_key, run_benchmark,
-                                stderr_progress, summarise)
+    from smmp.benchmark import (SUMMARY_FIELDS, Trial, config_hash, format_table, load_rows, row_key,
+                                run_benchmark, stderr_progress, summarise, trial_config)
+    from smmp.locate import scene_hash
     from smmp.outputs import write_atomic
     from smmp.plots import comparison_figure, cumulative_success_figure
     from smmp.registry import default_registry
@@ -141,17 +142,24 @@ def run(args) -> int:
         twice = sorted({n for n in names.values() if list(names.values()).count(n) > 1})
         raise SmmpError(f"--problems: several folders hold a problem named {twice[0]!r}; "
                         "trials are kept by problem name, so give each one once")
-    trials = [Trial(p, name, args.seed + i, names[p]) for p in problems for name in specs
-              for i in range(1 if Path(p).name in family_of else args.trials)]
+    hashes = {p: scene_hash(p) for p in problems}
+    trials = [Trial(p, name, seed, names[p], trial_config(hashes[p], specs[name]["stack"], settings, seed, registry))
+              for p in problems for name in specs
+              for seed in range(args.seed, args.seed + (1 if Path(p).name in family_of else args.trials))]
     run_benchmark(trials, specs, out, jobs=args.jobs, settings=settings, progress=stderr_progress)
-    wanted = {t.key for t in trials}
-    rows = [r for r in load_rows(out) if row_key(r) in wanted]
+    wanted = {(t.key, t.config_hash) for t in trials}
+    keys = {k for k, _ in wanted}
+    stored = [r for r in load_rows(out) if row_key(r) in keys]
+    rows = [r for r in stored if (row_key(r), config_hash(r)) in wanted]
+    if len(stored) > len(rows):
+        stderr_progress(f"{len(stored) - len(rows)} row(s) of these trials under other configurations stay in "
+                        f"{out / 'trials.jsonl'}; they are not in this table")
     summary = summarise(rows)
     table = format_table(summary)
     print(table)
     write_atomic(out / "summary.md", table + "\n")
     text = io.StringIO(newline="")
-    w = csv.DictWriter(text, fieldnames=SUMMARY_FIELDS)
+    w = csv.DictWriter(text, fieldnames=SUMMARY_FIELDS, extrasaction="ignore")
     w.writeheader()
     w.writerows(summary)
     write_atomic(out / "summary.csv", text.getvalue())
