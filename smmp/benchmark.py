@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 TRIALS_FILE = "trials.jsonl"
 TORN_SUFFIX = ".torn"  # lines of trials.jsonl that were cut short, moved aside
 SUMMARY_FIELDS = ["problem", "method", "config", "trials", "successes", "success_rate", "time_median_s", "time_p90_s",
-                  "base_effort_median_m", "arm_effort_median_rad", "failures"]
+                  "base_effort_median_m", "arm_effort_median_rad", "fallback_trials", "failures"]
 
 
 #: What each part of a trial's configuration (:func:`trial_config`) covers, in words.
@@ -218,16 +218,21 @@ def summary_row(result: dict) -> dict:
     return row
 
 
-def failed_trial(trial: Trial, reason: str, kind: str = "error") -> dict:
-    """The result of a trial that ended before a plan result existed (bad input, crash)."""
-    return {"problem": trial.key[0], "method": trial.stack_name, "seed": trial.seed, "start": None,
-            "success": False, "failure": kind, "failure_kind": kind, "failure_reason": reason,
-            "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "steps": []}
+def failed_trial(trial: Trial, reason: str, kind: str = "error", traceback: str = "") -> dict:
+    """The result of a trial that ended before a plan result existed (bad input, an
+    exception outside the components, a crashed process)."""
+    out = {"problem": trial.key[0], "method": trial.stack_name, "seed": trial.seed, "start": None,
+           "success": False, "failure": kind, "failure_kind": kind, "failure_reason": reason,
+           "planning_time_s": 0.0, "base_effort_m": 0.0, "arm_effort_rad": 0.0, "actions": [], "fallbacks": [],
+           "steps": []}
+    return {**out, "traceback": traceback} if traceback else out
 
 
 def run_trial(trial: Trial, stack_spec: dict, settings: PlanningSettings) -> dict:
     """Run one trial (in this or a worker process) through :class:`smmp.Planner`; returns
-    the full result dict."""
+    the full result dict. Whatever it raises ends it as a failed trial of kind ``error``,
+    the traceback in its result."""
+    from smmp.orchestrator import component_error
     from smmp.planner import Planner
     from smmp.registry import default_registry
     from smmp.stack import Stack, stack_from_dict
@@ -240,6 +245,9 @@ def run_trial(trial: Trial, stack_spec: dict, settings: PlanningSettings) -> dic
         return planner.plan(seed=trial.seed).to_dict()
     except SmmpError as exc:  # e.g. a refiner that needs what the problem lacks: a failed trial, not a crash
         return failed_trial(trial, str(exc))
+    except Exception as exc:  # e.g. a task planner that raised
+        text, tb = component_error(exc)
+        return failed_trial(trial, text, traceback=tb)
 
 
 def _store(out_dir: Path, trial: Trial, result: dict) -> dict:
@@ -322,12 +330,18 @@ def _p90(xs):
     return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
 
 
+def _fallback_verbs(row: dict) -> list[str]:
+    """The verbs of the actions of ``row`` that used a documented fallback, once each."""
+    return list(dict.fromkeys(f.get("verb", "?") for f in row.get("fallbacks") or [] if isinstance(f, dict)))
+
+
 def _failure_kinds(rows: list[dict]) -> dict[str, int]:
-    """How many of ``rows`` failed with each ``failure_kind`` (in order of first appearance)."""
+    """How many of ``rows`` failed with each ``failure_kind``, and how many used a documented
+    fallback in each verb (``VERB: fallback``, successes too), in order of first appearance."""
     kinds: dict[str, int] = {}
     for r in rows:
-        if not r["success"]:
-            key = r.get("failure_kind") or "unknown"
+        labels = [] if r["success"] else [r.get("failure_kind") or "unknown"]
+        for key in labels + [f"{verb}: fallback" for verb in _fallback_verbs(r)]:
             kinds[key] = kinds.get(key, 0) + 1
     return kinds
 
@@ -361,6 +375,7 @@ def summarise(rows: list[dict]) -> list[dict]:
             "time_median_s": _median(times), "time_p90_s": _p90(times),
             "base_effort_median_m": _median([r["base_effort_m"] for r in ok]),
             "arm_effort_median_rad": _median([r["arm_effort_rad"] for r in ok]),
+            "fallback_trials": sum(bool(_fallback_verbs(r)) for r in rs),
             "failures": ", ".join(f"{k} x{v}" for k, v in sorted(reasons.items(), key=lambda kv: -kv[1])),
         })
     return sorted(out, key=lambda r: (r["problem"], r["method"]))

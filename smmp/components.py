@@ -149,10 +149,15 @@ class Component:
     #: Why the component cannot be created here and how to fix it (e.g. the install command);
     #: "" when it is available. An unavailable component is listed but :meth:`create` refuses.
     unavailable: str = ""
+    #: Other kinds of a stack this component never calls (a motion backend that plans without
+    #: an initial trajectory: ``("initialiser",)``); a stack file selecting one is warned.
+    unused: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"component {self.name!r}: kind must be one of {KINDS}")
+        if not set(self.unused) <= set(KINDS) - {self.kind}:
+            raise ValueError(f"component {self.name!r}: unused must name other kinds of {KINDS}")
 
     @property
     def available(self) -> bool:

@@ -9,6 +9,7 @@ live the records a plan leaves: :class:`StepRecord` per action, :class:`PlanResu
 from __future__ import annotations
 
 import time
+import traceback
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
 
@@ -36,7 +37,9 @@ RESULT_VERSION = 1  # of the result file's layout (PlanResult.to_dict)
 @dataclass(frozen=True, eq=False)
 class StepRecord:
     """How one action went: success or a :class:`Failure` kind with its text, the time
-    spent per stage, efforts, the trajectory (when there is one) and the components' info."""
+    spent per stage, efforts, the trajectory (when there is one), the components' info
+    (``info["traceback"]`` when a component raised) and the documented fallbacks the
+    components reported (:attr:`smmp.motion.InitialGuess.fallback`), over every attempt."""
 
     action: Action
     success: bool
@@ -47,6 +50,7 @@ class StepRecord:
     arm_effort_rad: float = 0.0
     trajectory: Trajectory | None = None
     info: Mapping[str, Any] = field(default_factory=dict)
+    fallbacks: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
         return {
@@ -55,7 +59,8 @@ class StepRecord:
             "failure": self.failure.value if self.failure else None, "failure_reason": self.failure_reason,
             "timings": {k: round(v, 6) for k, v in self.timings.items()},
             "base_effort_m": self.base_effort_m, "arm_effort_rad": self.arm_effort_rad,
-            "info": dict(self.info), "trajectory": self.trajectory.to_dict() if self.trajectory else None,
+            "info": dict(self.info), "fallbacks": list(self.fallbacks),
+            "trajectory": self.trajectory.to_dict() if self.trajectory else None,
         }
 
 
@@ -100,6 +105,8 @@ class PlanResult:
             "failure_reason": self.failure_reason, "planning_time_s": round(self.planning_time_s, 6),
             "base_effort_m": self.base_effort_m, "arm_effort_rad": self.arm_effort_rad,
             "actions": [str(a) for a in self.actions], "task_plan": dict(self.task_plan),
+            "fallbacks": [{"action": str(s.action), "verb": s.action.verb, "fallback": f}
+                          for s in self.steps for f in s.fallbacks],
             "stack": dict(self.stack), "steps": [s.to_dict() for s in self.steps],
         }
 
@@ -159,23 +166,46 @@ def _alike(q: np.ndarray, ref: np.ndarray, akr) -> bool:
     return bool(close)
 
 
-def _component_error(exc: Exception) -> str:
-    return f"{type(exc).__name__}: {exc}"
+def component_error(exc: BaseException) -> tuple[str, str]:
+    """The one-line text of a component's exception and its traceback (for the result
+    file, never the terminal)."""
+    return f"{type(exc).__name__}: {exc}", "".join(traceback.format_exception(exc))
+
+
+class _Watched:
+    """The stack's initialiser as a backend sees it: the same calls, and every documented
+    fallback it reports is kept for the step record."""
+
+    def __init__(self, initialiser):
+        self._inner = initialiser
+        self.fallbacks: list[str] = []
+
+    def initial_trajectory(self, problem, query, waypoints):
+        guess = self._inner.initial_trajectory(problem, query, waypoints)
+        if getattr(guess, "fallback", ""):
+            self.fallbacks.append(guess.fallback)
+        return guess
+
+    def __getattr__(self, name):
+        return getattr(self._inner, name)
 
 
 def _attempt(ap: ActionProblem, backend, initialiser, query: MotionQuery) -> tuple[StepRecord, MotionResult | None]:
     """Plan and validate one action towards ``query.q_goal``. A backend (or initialiser)
-    that raises ends the attempt as :attr:`Failure.ERROR`; it never takes the plan down."""
+    that raises ends the attempt as :attr:`Failure.ERROR` (its traceback in the step's
+    info); it never takes the plan down."""
     mp = ap.problem
+    watched = _Watched(initialiser) if initialiser is not None else None
     t0 = time.perf_counter()
     try:
-        result = backend.solve(mp, query, initialiser)
+        result = backend.solve(mp, query, watched)
     except SmmpError:
         raise
     except Exception as exc:  # a broken component: recorded, not hidden
         t1 = time.perf_counter()
-        return StepRecord(ap.action, False, Failure.ERROR, _component_error(exc),
-                          timings={"motion_s": t1 - t0, "validate_s": 0.0}), None
+        text, tb = component_error(exc)
+        return StepRecord(ap.action, False, Failure.ERROR, text, timings={"motion_s": t1 - t0, "validate_s": 0.0},
+                          info={"traceback": tb}, fallbacks=tuple(watched.fallbacks if watched else ())), None
     t1 = time.perf_counter()
     check = validate(mp, result.trajectory)
     t2 = time.perf_counter()
@@ -192,20 +222,20 @@ def _attempt(ap: ActionProblem, backend, initialiser, query: MotionQuery) -> tup
         failure = result.failure or check.failure
         reason = check.reason if result.success or not result.reason else f"{result.reason} ({check.reason})"
     step = StepRecord(ap.action, check.success, failure, reason, {"motion_s": t1 - t0, "validate_s": t2 - t1},
-                      base, arm, result.trajectory, info)
+                      base, arm, result.trajectory, info, tuple(watched.fallbacks if watched else ()))
     return step, result
 
 
-def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str, str]:
+def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str, tuple[str, str] | None]:
     """The refiner's ranked goals, info and explanation of finding none; or (nothing, {},
-    "", error text) when it raised."""
+    "", (error text, traceback)) when it raised."""
     try:
         selection = refiner.select_goals(request)
     except SmmpError:
         raise
     except Exception as exc:
-        return [], {}, "", _component_error(exc)
-    return list(selection.goals), dict(selection.info), selection.why_none, ""
+        return [], {}, "", component_error(exc)
+    return list(selection.goals), dict(selection.info), selection.why_none, None
 
 
 def plan_actions(problem, components: "Components", actions: Sequence[Action], world: WorldState, seed: int,
@@ -222,6 +252,7 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     pending: dict[int, list] = {}  # action index -> goals not tried yet
     refine_info: dict[int, dict] = {}
     spent: dict[int, dict] = {}  # action index -> accumulated timings of every attempt
+    fell_back: dict[int, list[str]] = {}  # action index -> fallbacks reported in every attempt
     backtracks = 0
     i = 0
     while i < len(actions):
@@ -230,7 +261,7 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
         t0 = time.perf_counter()
         ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
         t1 = time.perf_counter()
-        refine_error = why_none = ""
+        refine_error, why_none = None, ""
         if i not in pending:
             pending[i], refine_info[i], why_none, refine_error = _select_goals(refiner, request)
         t2 = time.perf_counter()
@@ -243,13 +274,15 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             budget = min(settings.time_budget, deadline.remaining())
             query = MotionQuery(pending[i].pop(0), budget, seed * 1000 + i)
             step, result = _attempt(ap, backend, initialiser, query)
+            fell_back.setdefault(i, []).extend(step.fallbacks)
             acc["motion_s"] += step.timings["motion_s"]
             acc["validate_s"] += step.timings["validate_s"]
             if step.success:
                 break
         if step is None:
+            error_info = {"traceback": refine_error[1]} if refine_error else {}
             if refine_error:
-                failure, reason = Failure.ERROR, f"refiner failed: {refine_error}"
+                failure, reason = Failure.ERROR, f"refiner failed: {refine_error[0]}"
             elif had_goals:
                 failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent"
             elif acc["motion_s"] == 0:
@@ -257,8 +290,8 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
                                                     + (f" ({why_none})" if why_none else ""))
             else:
                 failure, reason = Failure.NO_GOAL, "no IK goal: every goal configuration was tried"
-            step = StepRecord(actions[i], False, failure, reason)
-        step = replace(step, timings=dict(acc),
+            step = StepRecord(actions[i], False, failure, reason, info=error_info)
+        step = replace(step, timings=dict(acc), fallbacks=tuple(fell_back.get(i, ())),
                        info={**step.info, "refiner": refine_info.get(i, {}), "goals_tried": tried,
                              "backtracks": backtracks})
         del steps[i:]

@@ -14,7 +14,7 @@ Every name and parameter is checked against the registry; errors name file and k
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -26,10 +26,12 @@ from smmp.registry import Registry
 
 @dataclass(frozen=True)
 class Stack:
-    """A fully resolved stack: every kind has a component name and complete, checked params."""
+    """A fully resolved stack: every kind has a component name and complete, checked params.
+    ``warnings``: one line per component the stack selects that another one never uses."""
 
     name: str
     choices: Mapping[str, Choice]
+    warnings: tuple[str, ...] = field(default=(), compare=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -51,6 +53,21 @@ def resolve(registry: Registry, name: str, choices: Mapping[str, Choice], where:
         comp = registry.component(kind, ch.name, f"{where}: [{kind}].name")
         resolved[kind] = Choice(ch.name, comp.resolve(ch.params, f"{where}: [{kind}]"))
     return Stack(name, resolved)
+
+
+def unused_warnings(registry: Registry, stack: Stack, data: Mapping[str, Any], where: str) -> tuple[str, ...]:
+    """A line for each component of ``stack`` that another of its components declares it
+    never uses (:attr:`Component.unused`), when the stack file ``data`` mentions the unused
+    kind or names the component that ignores it (a method's own placeholder choices, such
+    as ``rrtc``'s initialiser, are not warned)."""
+    out = []
+    for kind, choice in stack.choices.items():
+        comp = registry.component(kind, choice.name)
+        for other in comp.unused:
+            if other in data or "name" in (data.get(kind) or {}):
+                out.append(f"{where}: warning: [{other}] {stack.choices[other].name!r} is ignored: "
+                           f"{kind} {comp.name!r} does not use the stack's {other}")
+    return tuple(out)
 
 
 def method_stack(registry: Registry, method_name: str) -> Stack:
@@ -107,4 +124,5 @@ def stack_from_dict(data: Mapping[str, Any], registry: Registry, where: str) -> 
             raise SmmpError(f"{where}: [{kind}].name missing and no method to take it from")
         params.update(table)
         choices[kind] = Choice(comp_name, params)
-    return resolve(registry, name, choices, where)
+    stack = resolve(registry, name, choices, where)
+    return replace(stack, warnings=unused_warnings(registry, stack, data, where))

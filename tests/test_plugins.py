@@ -4,12 +4,12 @@ import json
 import os
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 from .conftest import ROOT, run_cli
+from .throwaway import install_plugin
 
-THROWAWAY = textwrap.dedent('''
+THROWAWAY = '''
     from smmp.components import Component, Param
     from smmp.hookspecs import hookimpl
 
@@ -17,22 +17,11 @@ THROWAWAY = textwrap.dedent('''
     def smmp_initialisers():
         return [Component("initialiser", "throwaway-init", dict,
                           (Param("scale", "float", 0.5, help="how much"),), summary="test only")]
-''')
-
-
-def install_throwaway(site: Path) -> None:
-    """Lay out a real installed distribution (dist-info + entry_points.txt), as pip would."""
-    (site / "throwaway_smmp_plugin.py").write_text(THROWAWAY)
-    info = site / "throwaway_smmp_plugin-0.1.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: throwaway-smmp-plugin\nVersion: 0.1\n")
-    (info / "entry_points.txt").write_text("[smmp]\nthrowaway = throwaway_smmp_plugin\n")
-    (info / "RECORD").write_text("")
+'''
 
 
 def test_throwaway_plugin_installed_via_entry_point_is_listed(tmp_path):
-    install_throwaway(tmp_path)
-    env = dict(os.environ, PYTHONPATH=str(tmp_path))
+    env = dict(os.environ, **install_plugin(tmp_path, THROWAWAY))
     exe = Path(sys.executable).with_name("smmp")
     out = subprocess.run([str(exe), "plugins", "--json"], capture_output=True, text=True, env=env,
                          cwd=ROOT, timeout=300, check=True).stdout

@@ -62,9 +62,9 @@ def smmp_refiners():
 @hookimpl
 def smmp_motion_backends():
     return [
-        Component("motion_backend", "bl1", _backend("bl1"), backend_params("bl1"),
+        Component("motion_backend", "bl1", _backend("bl1"), backend_params("bl1"), unused=("initialiser",),
                   summary="BL1: A* + smoothed base path, then arm IK to the handle per waypoint, fixed object step"),
-        Component("motion_backend", "bl2", _backend("bl2"), backend_params("bl2"),
+        Component("motion_backend", "bl2", _backend("bl2"), backend_params("bl2"), unused=("initialiser",),
                   summary="BL2: BL1 plus robot-object collision checks, remaining-step advance, object-joint nudging"),
     ]
 

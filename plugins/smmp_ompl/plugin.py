@@ -47,7 +47,7 @@ def params() -> tuple[Param, ...]:
 def smmp_motion_backends():
     return [Component("motion_backend", "rrt-connect", RRTConnectBackend, params(),
                       summary="OMPL RRT-Connect on the AKR joint space (Atlas/projected constrained planning "
-                              "for chain constraints)")]
+                              "for chain constraints)", unused=("initialiser",))]
 
 
 @hookimpl

@@ -7,8 +7,9 @@ finished trial on disk (resumable), prints the table and writes CSV, Markdown an
 from __future__ import annotations
 
 import csv
-import os
 import io
+import os
+import sys
 from pathlib import Path
 
 from smmp.errors import SmmpError
@@ -102,7 +103,10 @@ def stack_specs(args, registry) -> dict[str, dict]:
                         for c in names.split(",")]
         for vname, vdata in variants:
             # reject bad names and values before running anything
-            specs[vname] = {"data": vdata, "where": where, "stack": stack_from_dict(vdata, registry, where)}
+            stack = stack_from_dict(vdata, registry, where)
+            for line in stack.warnings:
+                print(f"{line} (stack {vname})", file=sys.stderr)
+            specs[vname] = {"data": vdata, "where": where, "stack": stack}
     return specs
 
 

@@ -64,6 +64,8 @@ def run(args) -> int:
     seed, start, settings = check_seed(args.seed), parse_start(args.start), planning_settings(args.time_budget)
     out = check_output_file(args.out) if args.out else None  # before planning: a result is never lost
     planner = Planner(args.problem, method=args.method, stack=args.stack, settings=settings)
+    for line in planner.stack.warnings:
+        print(line, file=sys.stderr)
     if start is not None:
         planner.check_start(start, "--start")
     progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))

@@ -22,7 +22,7 @@ def listing(reg=None) -> dict:
         for comp in sorted(reg.components[kind].values(), key=lambda c: c.name):
             comps.append({
                 "kind": kind, "name": comp.name, "plugin": comp.plugin, "summary": comp.summary,
-                "available": comp.available, "unavailable": comp.unavailable,
+                "available": comp.available, "unavailable": comp.unavailable, "unused": list(comp.unused),
                 "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help,
                             "allowed": p.range_text()}
                            for p in comp.params],
@@ -50,6 +50,8 @@ def run(args) -> int:
         print(f"{comp['kind']:<15} {comp['name']:<20} [{comp['plugin']}]  {comp['summary']}")
         if not comp["available"]:
             print(f"{'':<17}UNAVAILABLE: {comp['unavailable']}")
+        if comp["unused"]:
+            print(f"{'':<17}does not use the stack's {', '.join(comp['unused'])}")
         for p in comp["params"]:
             print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}  [allowed: {p['allowed']}]")
     for m in data["methods"]:
