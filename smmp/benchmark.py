@@ -2,9 +2,11 @@
 
 Every finished trial is appended to ``trials.jsonl`` (one JSON object per line) and its
 full result (with trajectories) written under ``results/``; a re-run with the same output
-folder skips the trials already there, so an interrupted run loses nothing. Trials with
-the same seed start from the same sampled base pose whatever the stack, so methods are
-compared on identical starts.
+folder skips the trials already there under the same configuration (:func:`trial_config`),
+so an interrupted run loses nothing and a changed one is re-planned. Trials run in worker
+processes (:mod:`smmp.executors`): one that crashes is a failed trial of kind ``crash``,
+not re-run unless asked. Trials with the same seed start from the same sampled base pose
+whatever the stack, so methods are compared on identical starts.
 """
 
 from __future__ import annotations
@@ -17,16 +19,17 @@ import re
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Iterable, Mapping
 
 from smmp.errors import SmmpError
+from smmp.motion import Failure
 from smmp.outputs import write_atomic
 
 if TYPE_CHECKING:
     from smmp.actions import PlanningSettings
+    from smmp.executors import Executor
     from smmp.registry import Registry
     from smmp.stack import Stack
 
@@ -188,25 +191,37 @@ def load_rows(out_dir: Path) -> list[dict]:
     return list(rows.values())
 
 
-def plan_resume(trials: Iterable[Trial], rows: list[dict]) -> tuple[list[Trial], int, list[str]]:
+def is_crash(row: Mapping) -> bool:
+    return row.get("failure") == Failure.CRASH.value
+
+
+def plan_resume(trials: Iterable[Trial], rows: list[dict],
+                retry_crashed: bool = False) -> tuple[list[Trial], int, list[str]]:
     """(the trials to run, how many are done, what to say): a trial is done when a row of
-    its key has its configuration hash; a trial whose rows all have another configuration
-    is re-planned, and the lines say how many of which stack, and what changed."""
+    its key has its configuration hash (a crashed one too, unless ``retry_crashed``); a
+    trial whose rows all have another configuration is re-planned, and the lines say how
+    many of which stack, and what changed."""
     by_key: dict[tuple, list[dict]] = {}
     for r in rows:
         by_key.setdefault(row_key(r), []).append(r)
-    todo, done, changed = [], 0, {}
+    todo, done, changed, crashes = [], 0, {}, 0
     for t in trials:
         old = by_key.get(t.key, [])
-        if any(trial_hash(r) == t.trial_hash for r in old):
-            done += 1
-            continue
+        same = [r for r in old if trial_hash(r) == t.trial_hash]
+        if same:
+            crashes += is_crash(same[-1])
+            if not (retry_crashed and is_crash(same[-1])):
+                done += 1
+                continue
         todo.append(t)
-        if old:
+        if old and not same:
             why = config_changes(_config(old[-1]), t.config)
             changed[(t.stack_name, why)] = changed.get((t.stack_name, why), 0) + 1
     notes = [f"{n} trial(s) of stack {name} re-planned: configuration changed ({why})"
              for (name, why), n in changed.items()]
+    if crashes:
+        notes.append(f"{crashes} crashed trial(s) run again (--retry-crashed)" if retry_crashed else
+                     f"{crashes} crashed trial(s) kept as crashes, not run again (--retry-crashed runs them)")
     return todo, done, notes
 
 
@@ -274,9 +289,13 @@ def append_row(path: Path, row: dict) -> None:
 
 def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Path, jobs: int = 1,
                   settings: PlanningSettings | None = None,
-                  progress: Callable[[str], None] | None = None) -> list[dict]:
-    """Run the trials not yet in ``out_dir`` with ``settings`` (default: the defaults);
-    returns the rows of the newly finished ones."""
+                  progress: Callable[[str], None] | None = None, executor: Executor | None = None,
+                  retry_crashed: bool = False) -> list[dict]:
+    """Run the trials not yet in ``out_dir`` with ``settings`` (default: the defaults) on
+    ``executor`` (default: ``jobs`` local worker processes); returns the rows of the newly
+    finished ones, written to ``trials.jsonl`` as each arrives."""
+    from smmp.executors import Job, LocalPool
+
     if settings is None:
         from smmp.actions import PlanningSettings
 
@@ -286,7 +305,7 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
     repaired = repair_trials(out_dir)
     if repaired:
         say(repaired)
-    todo, done, notes = plan_resume(trials, load_rows(out_dir))
+    todo, done, notes = plan_resume(trials, load_rows(out_dir), retry_crashed)
     total = len(todo)
     rows: list[dict] = []
     if done:
@@ -303,19 +322,11 @@ def run_benchmark(trials: Iterable[Trial], stacks: dict[str, dict], out_dir: Pat
         say(f"[{n}/{total}] {row['problem']} {row['method']} seed {row['seed']}: "
             f"{row['planning_time_s']:.2f} s {mark}  (eta {eta:.0f} s)")
 
-    if jobs <= 1:
-        for t in todo:
-            report(_store(out_dir, t, run_trial(t, stacks[t.stack_name], settings)))
+    if not todo:
         return rows
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run_trial, t, stacks[t.stack_name], settings): t for t in todo}
-        for fut in as_completed(futures):
-            t = futures[fut]
-            try:
-                result = fut.result()
-            except Exception as exc:  # a crashed worker: recorded as a failed trial
-                result = failed_trial(t, f"crash: {type(exc).__name__}: {exc}", kind="crash")
-            report(_store(out_dir, t, result))
+    executor = executor or LocalPool(min(jobs, len(todo)))
+    for job, result in executor.run(Job(t, stacks[t.stack_name], settings) for t in todo):
+        report(_store(out_dir, job.trial, result))
     return rows
 
 

@@ -75,6 +75,13 @@ def _problem_files(folder: Path) -> list[Path]:
     return out
 
 
+def problem_files(folder: str | Path) -> dict[str, bytes]:
+    """The files the problem is made of (those :func:`scene_hash` covers), by relative path:
+    what it takes to rebuild the folder elsewhere (a cluster node without it)."""
+    folder = Path(folder)
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in _problem_files(folder)}
+
+
 def scene_hash(folder: str | Path) -> str:
     """``sha256:<hex>`` over the relative paths and contents of the problem's files."""
     folder = Path(folder)

@@ -66,6 +66,7 @@ class Failure(str, Enum):
     INVALID = "invalid"  # a malformed trajectory (wrong joints, non-finite values)
     TASK_PLAN = "task-plan"  # the task planner found no plan
     ERROR = "error"  # a component raised an exception
+    CRASH = "crash"  # the trial's process died (a segfault, an abort, killed for memory)
 
 
 @dataclass(frozen=True)

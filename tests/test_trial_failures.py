@@ -130,3 +130,30 @@ def test_unused_must_name_other_kinds():
     with pytest.raises(ValueError):
         Component("motion_backend", "x", dict, unused=("motion_backend",))
     assert Component("motion_backend", "x", dict, unused=("initialiser",)).unused == ("initialiser",)
+
+
+def test_a_trial_that_aborts_is_a_crash_the_run_goes_on_and_it_is_not_run_again(tmp_path, misbehaving):
+    out = tmp_path / "cmp"
+    argv = ("compare", "--problems", "rigid_pick_place", "--methods", "none",
+            "--stack", str(stack_file(tmp_path, "aborts", "aborting-init")), "--trials", "3", "--time-budget", "2",
+            "--jobs", "2", "--out", str(out))
+    status, table, err = run_cli(*argv, env=misbehaving)
+    assert status == 0, err
+    rows = {r["seed"]: r for r in map(json.loads, (out / "trials.jsonl").read_text().splitlines())}
+    assert sorted(rows) == [0, 1, 2]
+    crash = rows[1]
+    assert crash["failure"] == "crash" and crash["failure_kind"] == "crash" and not crash["success"]
+    assert "killed by SIGABRT" in crash["failure_reason"]
+    for seed in (0, 2):  # planned to the end in the other worker, or in the one that replaced the dead
+        assert rows[seed]["failure"] != "crash" and rows[seed]["steps"], rows[seed]["failure_reason"]
+    assert re.search(r"\| rigid_pick_place \| aborts \| 3 \|.*crash x1", table), table
+
+    status, _, err = run_cli(*argv, env=misbehaving)
+    assert status == 0 and "3 trials already" in err and "0 to run" in err
+    assert "1 crashed trial(s) kept as crashes, not run again (--retry-crashed runs them)" in err
+
+    status, table, err = run_cli(*argv, "--retry-crashed", env=misbehaving)
+    assert status == 0 and "1 crashed trial(s) run again (--retry-crashed)" in err
+    assert "[1/1] rigid_pick_place aborts seed 1:" in err and "crash" in err
+    assert len((out / "trials.jsonl").read_text().splitlines()) == 4
+    assert re.search(r"\| rigid_pick_place \| aborts \| 3 \|.*crash x1", table), table

@@ -38,7 +38,12 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="first seed (trial i uses seed + i)")
     p.add_argument("--time-budget", type=float, default=None, help="seconds per action")
     p.add_argument("--jobs", type=int, default=DEFAULT_JOBS,
-                   help="worker processes, one trial each at a time (default: the machine's cores, %(default)s)")
+                   help="trials at a time: worker processes, or the CPUs of a local Ray instance (default: the "
+                        "machine's cores, %(default)s)")
+    p.add_argument("--executor", default="local", choices=("local",),
+                   help="where trials run: local worker processes (default %(default)s)")
+    p.add_argument("--retry-crashed", action="store_true",
+                   help="run again the trials that crashed (their process died) in an earlier run")
     p.add_argument("--out", default="results/compare", help="output folder (default %(default)s)")
     p.set_defaults(func=run)
 
@@ -126,6 +131,9 @@ def run(args) -> int:
     from smmp.outputs import check_output_dir
 
     check_seed(args.seed)
+    from smmp.executors import make_executor
+
+    executor = make_executor(args.executor, args.jobs)
     settings = planning_settings(args.time_budget)  # a positive, finite budget, checked before any trial
     check_output_dir(args.out)
     registry = default_registry()
@@ -150,7 +158,8 @@ def run(args) -> int:
     trials = [Trial(p, name, seed, names[p], trial_config(hashes[p], specs[name]["stack"], settings, seed, registry))
               for p in problems for name in specs
               for seed in range(args.seed, args.seed + (1 if Path(p).name in family_of else args.trials))]
-    run_benchmark(trials, specs, out, jobs=args.jobs, settings=settings, progress=stderr_progress)
+    run_benchmark(trials, specs, out, jobs=args.jobs, settings=settings, progress=stderr_progress,
+                  executor=executor, retry_crashed=args.retry_crashed)
     wanted = {(t.key, t.config_hash) for t in trials}
     keys = {k for k, _ in wanted}
     stored = [r for r in load_rows(out) if row_key(r) in keys]
