@@ -1,4 +1,4 @@
-"""Where benchmark trials run: one small interface.
+"""Where benchmark trials run: one small interface, two executors.
 
 An executor takes :class:`Job` s (a trial, its stack spec, the planning settings) and
 yields ``(job, result)`` as each trial finishes, in any order; the driver
@@ -11,17 +11,22 @@ as a failed trial of kind ``crash`` and the run goes on.
   forked from the driver (which has loaded the registry already) when it runs no other
   thread, else from a fork server. A worker keeps its imports and its task-plan cache
   from trial to trial; one that dies is replaced.
+- :class:`RayExecutor`: every trial a Ray task (one CPU), on an existing cluster
+  (``address``) or a local Ray instance of ``workers`` CPUs. Problem folders travel with
+  the tasks, so nodes need smmp and the stack's plugins installed, not the driver's files.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import signal
+import tempfile
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing.connection import wait
+from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Iterator, Protocol
 
 from smmp.errors import SmmpError
@@ -31,7 +36,8 @@ if TYPE_CHECKING:
     from smmp.actions import PlanningSettings
     from smmp.benchmark import Trial
 
-EXECUTORS = ("local",)
+EXECUTORS = ("local", "ray")
+RAY_INSTALL = 'pip install "smmp[ray]" (in a checkout: pip install -e ".[ray]")'
 
 
 @dataclass(frozen=True)
@@ -150,8 +156,87 @@ class LocalPool:
                 worker.stop(now=True)
 
 
-def make_executor(name: str, workers: int) -> Executor:
-    """The executor ``--executor NAME`` selects."""
+# -- Ray -------------------------------------------------------------------------------------
+
+def _ray():
+    try:
+        import ray
+    except ImportError:
+        raise SmmpError(f"--executor ray: Ray is not installed; install it with {RAY_INSTALL}") from None
+    return ray
+
+
+def _ray_trial(job: Job, problem_hash: str, files: dict[str, bytes]) -> dict:
+    """A Ray task: the job's trial, on the driver's problem folder when this node has it (same
+    content), else on a copy rebuilt from ``files``."""
+    from smmp.benchmark import run_trial
+    from smmp.locate import scene_hash
+
+    folder = Path(job.trial.problem)
+    if not (folder.is_dir() and scene_hash(folder) == problem_hash):
+        folder = Path(tempfile.gettempdir()) / "smmp-problems" / problem_hash.removeprefix("sha256:")[:16] / folder.name
+        if not (folder.is_dir() and scene_hash(folder) == problem_hash):
+            for rel, data in files.items():
+                (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+                (folder / rel).write_bytes(data)
+    return run_trial(replace(job.trial, problem=str(folder)), job.stack, job.settings)
+
+
+class RayExecutor:
+    """Every trial a Ray task; see the module's docstring."""
+
+    def __init__(self, workers: int, address: str | None = None):
+        self.ray = _ray()
+        self.workers = max(1, int(workers))
+        self.address = address
+
+    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, dict]]:
+        from smmp.locate import problem_files, scene_hash
+
+        ray = self.ray
+        started = not ray.is_initialized()
+        if started:
+            if self.address:
+                ray.init(address=self.address, logging_level="WARNING", log_to_driver=False)
+            else:
+                ray.init(num_cpus=self.workers, logging_level="WARNING", log_to_driver=False,
+                         include_dashboard=False)
+        task = ray.remote(num_cpus=1, max_retries=0)(_ray_trial)
+        shipped: dict[str, tuple[str, object]] = {}
+        pending = {}
+        try:
+            for job in jobs:
+                problem = job.trial.problem
+                if problem not in shipped:
+                    shipped[problem] = (scene_hash(problem), ray.put(problem_files(problem)))
+                digest, files = shipped[problem]
+                pending[task.remote(job, digest, files)] = job
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                for ref in done:
+                    job = pending.pop(ref)
+                    try:
+                        result = ray.get(ref)
+                    except ray.exceptions.RayTaskError as exc:  # raised inside the task, outside run_trial
+                        from smmp.benchmark import failed_trial
+
+                        result = failed_trial(job.trial, f"{type(exc.cause).__name__}: {exc.cause}")
+                    except ray.exceptions.RayError as exc:  # the worker died: crashed, killed, lost node
+                        result = crashed(job, f"the Ray worker died ({type(exc).__name__})")
+                    else:
+                        result = {**result, "problem_path": str(Path(job.trial.problem).resolve())}
+                    yield job, result
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+            if started:
+                ray.shutdown()
+
+
+def make_executor(name: str, workers: int, address: str | None = None) -> Executor:
+    """The executor ``--executor NAME`` selects (``address``: a Ray cluster's, ray only)."""
     if name not in EXECUTORS:
         raise SmmpError(f"--executor: unknown executor {name!r}; allowed: {', '.join(EXECUTORS)}")
-    return LocalPool(workers)
+    if address is not None and name != "ray":
+        raise SmmpError("--address: only with --executor ray (the Ray cluster to run on)")
+    return RayExecutor(workers, address) if name == "ray" else LocalPool(workers)

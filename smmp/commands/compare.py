@@ -40,8 +40,12 @@ def register(sub) -> None:
     p.add_argument("--jobs", type=int, default=DEFAULT_JOBS,
                    help="trials at a time: worker processes, or the CPUs of a local Ray instance (default: the "
                         "machine's cores, %(default)s)")
-    p.add_argument("--executor", default="local", choices=("local",),
-                   help="where trials run: local worker processes (default %(default)s)")
+    p.add_argument("--executor", default="local",
+                   help="where trials run: local (worker processes) or ray (Ray tasks; pip install -e \".[ray]\"); "
+                        "default %(default)s")
+    p.add_argument("--address", default=None, metavar="ADDR",
+                   help="with --executor ray: the Ray cluster to run on (e.g. auto, or ray://HEAD:10001); "
+                        "default: a local Ray instance of --jobs CPUs")
     p.add_argument("--retry-crashed", action="store_true",
                    help="run again the trials that crashed (their process died) in an earlier run")
     p.add_argument("--out", default="results/compare", help="output folder (default %(default)s)")
@@ -133,7 +137,7 @@ def run(args) -> int:
     check_seed(args.seed)
     from smmp.executors import make_executor
 
-    executor = make_executor(args.executor, args.jobs)
+    executor = make_executor(args.executor, args.jobs, args.address)  # no ray installed: one line
     settings = planning_settings(args.time_budget)  # a positive, finite budget, checked before any trial
     check_output_dir(args.out)
     registry = default_registry()
