@@ -35,8 +35,13 @@ if TYPE_CHECKING:
 
 TRIALS_FILE = "trials.jsonl"
 TORN_SUFFIX = ".torn"  # lines of trials.jsonl that were cut short, moved aside
-SUMMARY_FIELDS = ["problem", "method", "config", "trials", "successes", "success_rate", "time_median_s", "time_p90_s",
+SUMMARY_FIELDS = ["problem", "method", "config", "trials", "successes", "success_rate", "success_ci_low",
+                  "success_ci_high", "time_median_s", "time_median_ci_low", "time_median_ci_high", "time_p90_s",
                   "base_effort_median_m", "arm_effort_median_rad", "fallback_trials", "failures"]
+#: One flat line per trial (trials.csv).
+TRIAL_FIELDS = ["problem", "method", "config", "seed", "start_x", "start_y", "start_yaw", "success", "failure",
+                "failure_kind", "failure_reason", "planning_time_s", "base_effort_m", "arm_effort_rad", "actions",
+                "steps_succeeded", "fallbacks", "task_plan_time_s", "problem_hash"]
 
 
 #: What each part of a trial's configuration (:func:`trial_config`) covers, in words.
@@ -363,9 +368,13 @@ def config_label(method: str, config: str) -> str:
 
 
 def summarise(rows: list[dict]) -> list[dict]:
-    """One row per (problem, method, configuration hash): success rate and medians (efforts
-    over successes). Rows of two configurations never mix: a name with several in ``rows``
-    gets one line per configuration, labelled ``NAME @HASH`` (:func:`config_label`)."""
+    """One row per (problem, method, configuration hash): success rate with its 95 % Wilson
+    interval, median planning time with its 95 % bootstrap interval (seeded), p90, median
+    efforts over successes, failure kinds. Rows of two configurations never mix: a name
+    with several in ``rows`` gets one line per configuration, labelled ``NAME @HASH``
+    (:func:`config_label`)."""
+    from smmp.stats import bootstrap_median_interval, wilson_interval
+
     groups: dict[tuple[str, str, str], list[dict]] = {}
     for r in rows:
         groups.setdefault((r["problem"], r["method"], config_hash(r)), []).append(r)
@@ -383,7 +392,10 @@ def summarise(rows: list[dict]) -> list[dict]:
             "problem": problem, "method": method, "config": config, "configurations": several,
             "trials": len(rs), "successes": len(ok),
             "success_rate": len(ok) / len(rs),
-            "time_median_s": _median(times), "time_p90_s": _p90(times),
+            **dict(zip(("success_ci_low", "success_ci_high"), wilson_interval(len(ok), len(rs)))),
+            "time_median_s": _median(times),
+            **dict(zip(("time_median_ci_low", "time_median_ci_high"), bootstrap_median_interval(times))),
+            "time_p90_s": _p90(times),
             "base_effort_median_m": _median([r["base_effort_m"] for r in ok]),
             "arm_effort_median_rad": _median([r["arm_effort_rad"] for r in ok]),
             "fallback_trials": sum(bool(_fallback_verbs(r)) for r in rs),
@@ -395,17 +407,36 @@ def summarise(rows: list[dict]) -> list[dict]:
 def format_table(summary: list[dict]) -> str:
     """The Markdown table of :func:`summarise`; a note under it when a name has several
     configurations."""
-    head = ("| problem | method | trials | success | time median (s) | time p90 (s) | base effort (m) "
-            "| arm effort (rad) | failures |\n|---|---|---|---|---|---|---|---|---|")
+    head = ("| problem | method | trials | success [95% CI] | time median (s) [95% CI] | time p90 (s) "
+            "| base effort (m) | arm effort (rad) | failures |\n|---|---|---|---|---|---|---|---|---|")
     lines = [head]
     for s in summary:
         lines.append(f"| {s['problem']} | {s['method']} | {s['trials']} | {100 * s['success_rate']:.0f}% "
-                     f"| {s['time_median_s']:.2f} | {s['time_p90_s']:.2f} | {s['base_effort_median_m']:.2f} "
+                     f"[{100 * s['success_ci_low']:.0f}, {100 * s['success_ci_high']:.0f}] "
+                     f"| {s['time_median_s']:.2f} [{s['time_median_ci_low']:.2f}, {s['time_median_ci_high']:.2f}] "
+                     f"| {s['time_p90_s']:.2f} | {s['base_effort_median_m']:.2f} "
                      f"| {s['arm_effort_median_rad']:.2f} | {s['failures']} |")
     if any(s.get("configurations", 1) > 1 for s in summary):
         lines.append("\nNAME @HASH: rows of one name planned under several configurations (stack, problem, "
                      "settings or versions), one line each; they are never pooled.")
     return "\n".join(lines)
+
+
+def trial_line(row: dict) -> dict:
+    """The flat trials.csv line of a trials.jsonl row (:data:`TRIAL_FIELDS`)."""
+    start = row.get("start") or [None, None, None]
+    return {
+        "problem": row["problem"], "method": row["method"], "config": config_hash(row), "seed": row["seed"],
+        "start_x": start[0], "start_y": start[1], "start_yaw": start[2], "success": bool(row["success"]),
+        "failure": row.get("failure") or "", "failure_kind": row.get("failure_kind") or "",
+        "failure_reason": row.get("failure_reason") or "", "planning_time_s": row.get("planning_time_s", 0.0),
+        "base_effort_m": row.get("base_effort_m", 0.0), "arm_effort_rad": row.get("arm_effort_rad", 0.0),
+        "actions": "; ".join(row.get("actions") or []),
+        "steps_succeeded": sum(bool(s) for s in row.get("step_success") or []),
+        "fallbacks": len(row.get("fallbacks") or []),
+        "task_plan_time_s": (row.get("task_plan") or {}).get("time_s", ""),
+        "problem_hash": row.get("problem_hash", ""),
+    }
 
 
 def summarise_families(rows: list[dict], family_of: dict[str, str]) -> list[dict]:

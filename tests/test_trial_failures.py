@@ -94,7 +94,7 @@ def test_a_raising_component_and_a_fallback_are_recorded_not_hidden(tmp_path, mi
     detail = json.loads((out / "results" / "rigid_pick_place" / "raises" / "seed-0.json").read_text())
     tb = detail["steps"][0]["info"]["traceback"]
     assert tb.startswith("Traceback") and "raise ValueError" in tb
-    assert re.search(r"\| rigid_pick_place \| raises \| 1 \| 0% \|.*pick-akr: error x1 \|", table), table
+    assert re.search(r"\| rigid_pick_place \| raises \| 1 \| 0% \[0, 79\] \|.*pick-akr: error x1 \|", table), table
 
     fell = rows["falls"]
     assert fell["fallbacks"] and fell["fallbacks"][0] == {"action": fell["actions"][0], "verb": "pick-akr",

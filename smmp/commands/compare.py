@@ -49,6 +49,9 @@ def register(sub) -> None:
     p.add_argument("--retry-crashed", action="store_true",
                    help="run again the trials that crashed (their process died) in an earlier run")
     p.add_argument("--out", default="results/compare", help="output folder (default %(default)s)")
+    p.add_argument("--ompl-db", default=None, metavar="FILE",
+                   help="also write the table's trials as an SQLite database in the layout of OMPL's benchmark "
+                        "tools (opens in Planner Arena)")
     p.set_defaults(func=run)
 
 
@@ -119,9 +122,17 @@ def stack_specs(args, registry) -> dict[str, dict]:
     return specs
 
 
+def csv_text(fields: list[str], rows: list[dict]) -> str:
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=fields, extrasaction="ignore")
+    w.writeheader()
+    w.writerows(rows)
+    return text.getvalue()
+
+
 def run(args) -> int:
-    from smmp.benchmark import (SUMMARY_FIELDS, Trial, config_hash, format_table, load_rows, row_key,
-                                run_benchmark, stderr_progress, summarise, trial_config)
+    from smmp.benchmark import (SUMMARY_FIELDS, TRIAL_FIELDS, Trial, config_hash, format_table, load_rows, row_key,
+                                run_benchmark, stderr_progress, summarise, trial_config, trial_line)
     from smmp.locate import scene_hash
     from smmp.outputs import write_atomic
     from smmp.plots import comparison_figure, cumulative_success_figure
@@ -132,9 +143,11 @@ def run(args) -> int:
     if args.jobs < 1:
         raise SmmpError(f"--jobs: must be at least 1, got {args.jobs}")
     from smmp.commands.plan import check_seed, planning_settings
-    from smmp.outputs import check_output_dir
+    from smmp.outputs import check_output_dir, check_output_file
 
     check_seed(args.seed)
+    if args.ompl_db is not None:
+        check_output_file(args.ompl_db, "--ompl-db")
     from smmp.executors import make_executor
 
     executor = make_executor(args.executor, args.jobs, args.address)  # no ray installed: one line
@@ -175,11 +188,16 @@ def run(args) -> int:
     table = format_table(summary)
     print(table)
     write_atomic(out / "summary.md", table + "\n")
-    text = io.StringIO(newline="")
-    w = csv.DictWriter(text, fieldnames=SUMMARY_FIELDS, extrasaction="ignore")
-    w.writeheader()
-    w.writerows(summary)
-    write_atomic(out / "summary.csv", text.getvalue())
+    write_atomic(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
+    order = {t.key: i for i, t in enumerate(trials)}
+    rows.sort(key=lambda r: order[row_key(r)])
+    write_atomic(out / "trials.csv", csv_text(TRIAL_FIELDS, [trial_line(r) for r in rows]))
+    if args.ompl_db is not None:
+        from smmp import __version__
+        from smmp.ompldb import write_ompl_db
+
+        write_ompl_db(args.ompl_db, rows, {n: spec["stack"].to_dict() for n, spec in specs.items()},
+                      settings.time_budget, f"smmp {__version__}")
     if family_of:
         from smmp.benchmark import format_family_table, summarise_families
 
@@ -188,5 +206,7 @@ def run(args) -> int:
         print(families)
         write_atomic(out / "families.md", families + "\n")
     figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
-    print(f"results in {out}/ (trials.jsonl, summary.csv, summary.md, {'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})")
+    print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, "
+          f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
+          + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
     return 0
