@@ -16,6 +16,12 @@ from smmp.errors import SmmpError
 
 DEFAULT_PROBLEMS = ("door_corridor", "kitchen_drawer")
 DEFAULT_TRIALS = 5
+# Seconds per action unless --time-budget says otherwise: the default comparison is a quick
+# look (every method, door and drawer, in about 2 minutes on 2 cores) in which a sampling
+# planner that cannot find a path stops early; the table's header says so, and the run ends
+# with the paper-scale command (PAPER_SCALE).
+DEFAULT_BUDGET_S = 10.0
+PAPER_SCALE = "smmp compare --trials 50 --time-budget 300 --out results/compare-paper"
 DEFAULT_JOBS = os.cpu_count() or 1  # trials are single-threaded: one per core
 
 
@@ -36,7 +42,8 @@ def register(sub) -> None:
                    help="one variant per component name for KIND, e.g. initialiser=stationary,interpolated,astar")
     p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help="seeded starts per problem (default %(default)s)")
     p.add_argument("--seed", type=int, default=0, help="first seed (trial i uses seed + i)")
-    p.add_argument("--time-budget", type=float, default=None, help="seconds per action")
+    p.add_argument("--time-budget", type=float, default=DEFAULT_BUDGET_S,
+                   help="seconds per action, every method (default %(default)g; the paper gave RRT-Connect 300)")
     p.add_argument("--jobs", type=int, default=DEFAULT_JOBS,
                    help="trials at a time: worker processes, or the CPUs of a local Ray instance (default: the "
                         "machine's cores, %(default)s)")
@@ -185,9 +192,12 @@ def run(args) -> int:
         stderr_progress(f"{len(stored) - len(rows)} row(s) of these trials under other configurations stay in "
                         f"{out / 'trials.jsonl'}; they are not in this table")
     summary = summarise(rows)
+    header = (f"{args.trials} seeded start(s) per problem{' (generated scenes: one)' if family_of else ''}, "
+              f"{settings.time_budget:g} s per action for every method")
     table = format_table(summary)
+    print(header)
     print(table)
-    write_atomic(out / "summary.md", table + "\n")
+    write_atomic(out / "summary.md", header + "\n\n" + table + "\n")
     write_atomic(out / "summary.csv", csv_text(SUMMARY_FIELDS, summary))
     order = {t.key: i for i, t in enumerate(trials)}
     rows.sort(key=lambda r: order[row_key(r)])
@@ -209,4 +219,6 @@ def run(args) -> int:
     print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, "
           f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
           + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
+    if settings.time_budget < 300:
+        print(f"at the paper's scale (300 s per action, 50 starts; hours on 2 cores): {PAPER_SCALE}")
     return 0
