@@ -46,6 +46,12 @@ def smmp_scene_families() -> list:
     ``smmp generate`` and ``smmp compare --problems generated:FAMILY:N``."""
 
 
+@hookspec
+def smmp_presets() -> list:
+    """Return :class:`smmp.presets.Preset` objects: named comparisons for
+    ``smmp compare --preset NAME`` (stacks, problems, settings, trial count)."""
+
+
 #: hook name -> component kind it provides
 COMPONENT_HOOKS: dict[str, str] = {
     "smmp_task_planners": "task_planner",

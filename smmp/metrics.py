@@ -29,3 +29,18 @@ def cumulative_success(step_success: list[bool]) -> list[float]:
         ok = ok and bool(s)
         out.append(1.0 if ok else 0.0)
     return out
+
+
+def cumulative_rates(rows: list[dict]) -> dict[tuple[str, str], list[float]]:
+    """Per (problem, method): the percentage of trials whose first k steps all succeeded,
+    for k = 1 .. the longest plan (a trial that stopped earlier counts as failed from
+    there on; a trial without a task plan fails every step)."""
+    out: dict[tuple[str, str], list[float]] = {}
+    for key in sorted({(r["problem"], r["method"]) for r in rows}):
+        rs = [r for r in rows if (r["problem"], r["method"]) == key]
+        n_steps = max((len(r.get("actions") or []) for r in rs), default=0)
+        if n_steps == 0:
+            continue
+        per_trial = [cumulative_success((list(r.get("step_success") or []) + [False] * n_steps)[:n_steps]) for r in rs]
+        out[key] = [100.0 * sum(t[k] for t in per_trial) / len(rs) for k in range(n_steps)]
+    return out

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from smmp.metrics import cumulative_success
+from smmp.metrics import cumulative_rates
 
 
 def _plt():
@@ -59,25 +59,28 @@ def comparison_figure(rows: list[dict], out_base: Path) -> list[Path]:
     return save_figure(fig, out_base)
 
 
+#: one marker per line, drawn smaller for each later line, so lines that coincide (two
+#: settings with the same cumulative success) stay visible one inside the other
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+
+
 def cumulative_success_figure(rows: list[dict], out_base: Path) -> list[Path]:
     """Cumulative success rate after each step of sequential tasks (one line per method)."""
     plt = _plt()
-    problems = sorted({r["problem"] for r in rows})
+    rates = cumulative_rates(rows)
+    problems = sorted({p for p, _ in rates}) or sorted({r["problem"] for r in rows})
     fig, axes = plt.subplots(1, len(problems), figsize=(5 * len(problems), 3.2), squeeze=False)
     for ax, problem in zip(axes[0], problems):
-        for method in sorted({r["method"] for r in rows if r["problem"] == problem}):
-            rs = [r for r in rows if r["problem"] == problem and r["method"] == method]
-            n_steps = max((len(r.get("actions", [])) for r in rs), default=0)
-            if n_steps == 0:
-                continue
-            padded = [list(r.get("step_success", [])) + [False] * n_steps for r in rs]
-            per_trial = [cumulative_success(s[:n_steps]) for s in padded]
-            rates = [100.0 * sum(t[k] for t in per_trial) / len(rs) for k in range(n_steps)]
-            ax.plot(range(1, n_steps + 1), rates, marker="o", label=method)
-            ax.set_xticks(range(1, n_steps + 1))
+        methods = [m for p, m in rates if p == problem]
+        for k, method in enumerate(methods):
+            line = rates[(problem, method)]
+            ax.plot(range(1, len(line) + 1), line, marker=MARKERS[k % len(MARKERS)],
+                    markersize=max(3.0, 9.0 - 1.5 * k), fillstyle="none" if k % 2 else "full", label=method)
+            ax.set_xticks(range(1, len(line) + 1))
         ax.set_ylim(0, 105)
         ax.set_xlabel("step")
         ax.set_ylabel("cumulative success (%)")
         ax.set_title(problem, fontsize=9)
-        ax.legend(fontsize=7)
+        if methods:
+            ax.legend(fontsize=7)
     return save_figure(fig, out_base)

@@ -16,6 +16,7 @@ from smmp.errors import SmmpError
 
 if TYPE_CHECKING:  # types only
     from smmp.families import SceneFamily
+    from smmp.presets import Preset
 
 
 class Registry:
@@ -40,6 +41,10 @@ class Registry:
         for plugin_name, items in self._call("smmp_scene_families"):
             for family in items:
                 self._add(self.families, with_plugin(family, plugin_name), plugin_name)
+        self.presets: dict = {}  # name -> smmp.presets.Preset
+        for plugin_name, items in self._call("smmp_presets"):
+            for preset in items:
+                self._add(self.presets, with_plugin(preset, plugin_name), plugin_name)
         self._distributions = {pm.get_name(plugin): f"{dist.project_name} {dist.version}"
                                for plugin, dist in pm.list_plugin_distinfo()}
 
@@ -69,23 +74,27 @@ class Registry:
         return table[name]
 
     def method(self, name: str, where: str = "") -> Method:
-        if name not in self.methods:
-            allowed = ", ".join(sorted(self.methods)) or "(none installed)"
-            prefix = f"{where}: " if where else ""
-            raise SmmpError(f"{prefix}unknown method {name!r}; allowed: {allowed}")
-        return self.methods[name]
+        return _lookup(self.methods, "method", name, where)
 
     def family(self, name: str, where: str = "") -> "SceneFamily":
-        if name not in self.families:
-            allowed = ", ".join(sorted(self.families)) or "(none installed)"
-            prefix = f"{where}: " if where else ""
-            raise SmmpError(f"{prefix}unknown scene family {name!r}; allowed: {allowed}")
-        return self.families[name]
+        return _lookup(self.families, "scene family", name, where)
+
+    def preset(self, name: str, where: str = "") -> "Preset":
+        return _lookup(self.presets, "preset", name, where)
 
     def create(self, kind: str, choice: Choice, where: str = ""):
         """Instantiate the component ``choice`` names, with validated parameters."""
         comp = self.component(kind, choice.name, where)
         return comp.create(choice.params, where or f"{kind} {choice.name}")
+
+
+def _lookup(table: dict, what: str, name: str, where: str):
+    """``table[name]``, or a one-line error listing what is allowed."""
+    if name not in table:
+        allowed = ", ".join(sorted(table)) or "(none installed)"
+        prefix = f"{where}: " if where else ""
+        raise SmmpError(f"{prefix}unknown {what} {name!r}; allowed: {allowed}")
+    return table[name]
 
 
 def make_plugin_manager(load_entry_points: bool = True, plugins: Iterable = ()) -> pluggy.PluginManager:

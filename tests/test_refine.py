@@ -111,3 +111,15 @@ def test_goal_sampling_says_why_it_found_nothing(door_request):
     assert GoalSampling(10, 1, {"did not converge": 6, "collided with wall": 2, "collided with door": 1,
                                 "base unreachable": 1}).describe() == (
         "10 tries, 1 goals: 6 did not converge, 3 collided (most with wall), 1 base unreachable")
+
+
+def test_random_order_is_a_seeded_shuffle_of_the_same_key_configurations(door_request):
+    """The ablation's l = 0: the valid goals the window refiner finds, in a random order
+    fixed by the seed, and nothing looked ahead."""
+    ranked = WindowRefiner(0, 6, 6, 900, 0.02, 0.0).select_goals(make_request(door_request, seed=3)[1])
+    shuffled = [WindowRefiner(0, 6, 6, 900, 0.02, 0.0, order="random").select_goals(make_request(door_request, seed=3)[1])
+                for _ in range(2)]
+    key = lambda goals: sorted(tuple(np.round(q, 9)) for q in goals)
+    assert len(ranked.goals) >= 2 and key(shuffled[0].goals) == key(ranked.goals)
+    assert all(np.array_equal(a, b) for a, b in zip(shuffled[0].goals, shuffled[1].goals))
+    assert shuffled[0].info["layers"] == 1

@@ -24,5 +24,7 @@ def smmp_refiners():
             Param("max_tries", "int", 300, "IK attempts per action at most", min=1, max=MAX_TRIES),
             Param("collision_margin", "float", 0.02, "goals keep this clearance (m)", min=0, max=1.0),
             Param("base_clearance", "float", 0.0, "the base body keeps this distance from obstacles (m)", min=0, max=1.0),
+            Param("order", "str", "travel", "rank by the least-travel chain, or 'random' (a random valid goal, "
+                                            "nothing looked ahead: the ablation's l = 0)", choices=("travel", "random")),
         ), summary="plan refinement (Alg. 2): key configurations over a look-ahead window, least travel"),
     ]

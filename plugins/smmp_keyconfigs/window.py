@@ -5,6 +5,9 @@ IK (Alg. 3), down-sample each set to ``clusters`` key configurations with k-mean
 base pose (x, y, yaw; the member nearest each centroid represents it), keep the chains of
 key configurations whose consecutive bases the A* map connects, and return the current
 action's configuration of the chain of least weighted squared travel of base and arm.
+With ``order = "random"`` the current action's key configurations come in a seeded random
+order instead, and nothing is looked ahead: the paper's ablation setting "l = 0" (a random
+valid goal).
 
 As in the paper, each look-ahead action's configurations are sampled once (here in the
 world reached through the first key configuration of the previous action), not once per
@@ -59,6 +62,7 @@ class WindowRefiner:
     max_tries: int
     collision_margin: float
     base_clearance: float
+    order: str = "travel"  # "random": the valid goals in a seeded random order (the ablation's l = 0)
 
     def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling]:
         found, report = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin,
@@ -70,6 +74,9 @@ class WindowRefiner:
         layers = [(request, first)]
         if not first:
             return GoalSelection((), {"layers": 1, "sampling": report.describe()}, why_none=report.describe())
+        if self.order == "random":  # no ranking at all: what refinement is measured against
+            shuffled = request.rng.permutation(len(first))
+            return GoalSelection(tuple(first[k] for k in shuffled), {"layers": 1, "sampling": report.describe()})
         for _ in range(self.window):
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():

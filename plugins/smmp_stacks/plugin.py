@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from smmp.components import Choice, Method
 from smmp.hookspecs import hookimpl
+from smmp.presets import Preset
 
 #: trajopt parameters of ``akr`` (measured with `smmp compare`, docs/benchmarks.md). Two
 #: perturbed attempts per goal: the orchestrator's fall-back to the next-ranked goal gives
@@ -27,3 +28,35 @@ def smmp_methods():
         "initialiser": Choice("astar"),
         "motion_backend": Choice("trajopt", dict(AKR_TRAJOPT)),
     }, summary="SMMP+TO: AKR, Fast Downward, plan refinement (look-ahead), A* warm start, trajectory optimisation")]
+
+
+#: the ablation's key-configuration sampling, as close to the authors' as a 2-core machine
+#: allows (they sampled up to 100 IK solutions per action and kept K = 15 by k-means++;
+#: docs/reference-setup.md): 40 candidates, 15 kept "with down-sampling", all 40 "without"
+ABLATION_SAMPLING: dict = {"candidates": 40, "max_tries": 1500}
+ABLATION_CLUSTERS = 15
+
+
+def _akr_refining(**refiner) -> dict:
+    return {"method": "akr", "refiner": {**ABLATION_SAMPLING, **refiner}}
+
+
+@hookimpl
+def smmp_presets():
+    # paper, "Ablation Studies of Plan Refinement": five settings on the 18-step household
+    # task, cumulative success per step, at most 5 goal retries per action
+    everything = ABLATION_SAMPLING["candidates"]
+    return [Preset(
+        "ablation",
+        "the paper's plan-refinement ablation: non-SMMP (BL2), l=0 w/o DS, l=2 w/o DS, l=2 w/ DS, l=4 w/ DS",
+        problems=("household_serve_clean",),
+        stacks={
+            "non-SMMP": {"method": "bl2"},
+            "l=0 w/o DS": _akr_refining(window=0, clusters=everything, order="random"),
+            "l=2 w/o DS": _akr_refining(window=2, clusters=everything),
+            "l=2 w/ DS": _akr_refining(window=2, clusters=ABLATION_CLUSTERS),
+            "l=4 w/ DS": _akr_refining(window=4, clusters=ABLATION_CLUSTERS),
+        },
+        trials=30,
+        settings={"goal_tries": 5},
+    )]

@@ -30,17 +30,21 @@ def register(sub) -> None:
                        description="Run methods and stack files on problem folders over seeded random starts; "
                                    "every finished trial is kept in OUT/trials.jsonl and a re-run resumes. "
                                    "Prints a table and writes OUT/summary.csv, OUT/summary.md and plots.")
-    p.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS),
+    p.add_argument("--preset", default=None, metavar="NAME",
+                   help="a named comparison from a plugin (stacks, problems, settings, trials; `smmp plugins` "
+                        "lists them), e.g. ablation; --problems, --trials and --methods still override")
+    p.add_argument("--problems", default=None,
                    help="comma-separated problem folders or names (current folder, $SMMP_PROBLEMS, shipped) and "
                         "generated:FAMILY:N (N scenes of a scene family, seeds 0..N-1, written to OUT/problems/ "
-                        "and planned once each; default: %(default)s)")
+                        f"and planned once each; default: {','.join(DEFAULT_PROBLEMS)}, or the preset's)")
     p.add_argument("--methods", default=None,
                    help="comma-separated method names (default: every registered method; 'none': only the --stack files)")
     p.add_argument("--stack", action="append", default=[], metavar="FILE",
                    help="add a stack file as a method (repeatable); named after the file")
     p.add_argument("--vary", action="append", default=[], metavar="KIND=A,B",
                    help="one variant per component name for KIND, e.g. initialiser=stationary,interpolated,astar")
-    p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help="seeded starts per problem (default %(default)s)")
+    p.add_argument("--trials", type=int, default=None,
+                   help=f"seeded starts per problem (default {DEFAULT_TRIALS}, or the preset's)")
     p.add_argument("--seed", type=int, default=0, help="first seed (trial i uses seed + i)")
     p.add_argument("--time-budget", type=float, default=DEFAULT_BUDGET_S,
                    help="seconds per action, every method (default %(default)g; the paper gave RRT-Connect 300)")
@@ -96,8 +100,9 @@ def stack_specs(args, registry) -> dict[str, dict]:
     from smmp.stack import read_stack_toml, stack_from_dict
 
     specs: dict[str, dict] = {}
-    if args.methods is not None and args.methods.strip() == "none":
-        methods = []  # only the --stack files
+    preset = registry.preset(args.preset, "--preset") if args.preset else None
+    if (args.methods is not None and args.methods.strip() == "none") or (preset and args.methods is None):
+        methods = []  # only the --stack files (and the preset's stacks)
     else:
         methods = args.methods.split(",") if args.methods else sorted(registry.methods)
     base = []
@@ -110,6 +115,8 @@ def stack_specs(args, registry) -> dict[str, dict]:
             raise SmmpError(f"--stack {f}: its name {path.stem!r} is a registered method's; rename the file "
                             f"(e.g. {path.stem}-mine.toml) so the table can tell them apart")
         base.append((path.stem, read_stack_toml(path), str(path)))
+    for name, data in (preset.stacks.items() if preset else ()):
+        base.append((name, dict(data), f"preset {preset.name}: {name}"))
     if not base:
         raise SmmpError("no methods to compare: install a plugin providing methods, or pass --stack FILE")
     for name, data, where in base:
@@ -137,6 +144,23 @@ def csv_text(fields: list[str], rows: list[dict]) -> str:
     return text.getvalue()
 
 
+CUMULATIVE_FIELDS = ["problem", "method", "step", "action", "trials", "cumulative_success_pct"]
+
+
+def cumulative_lines(rows: list[dict]) -> list[dict]:
+    """One line per problem, method and step: the share of trials whose steps 1..k all
+    succeeded (the paper's ablation figure, as numbers)."""
+    from smmp.metrics import cumulative_rates
+
+    lines = []
+    for (problem, method), rates in cumulative_rates(rows).items():
+        rs = [r for r in rows if r["problem"] == problem and r["method"] == method]
+        actions = max((r.get("actions") or [] for r in rs), key=len)
+        lines += [{"problem": problem, "method": method, "step": k + 1, "action": actions[k], "trials": len(rs),
+                   "cumulative_success_pct": round(rate, 2)} for k, rate in enumerate(rates)]
+    return lines
+
+
 def run(args) -> int:
     from smmp.benchmark import (SUMMARY_FIELDS, TRIAL_FIELDS, Trial, config_hash, format_table, load_rows, row_key,
                                 run_benchmark, stderr_progress, summarise, trial_config, trial_line)
@@ -145,6 +169,14 @@ def run(args) -> int:
     from smmp.plots import comparison_figure, cumulative_success_figure
     from smmp.registry import default_registry
 
+    from dataclasses import replace
+
+    registry = default_registry()
+    preset = registry.preset(args.preset, "--preset") if args.preset else None
+    if args.trials is None:
+        args.trials = preset.trials if preset else DEFAULT_TRIALS
+    if args.problems is None:
+        args.problems = ",".join(preset.problems if preset else DEFAULT_PROBLEMS)
     if args.trials < 1:
         raise SmmpError(f"--trials: must be at least 1, got {args.trials}")
     if args.jobs < 1:
@@ -159,8 +191,9 @@ def run(args) -> int:
 
     executor = make_executor(args.executor, args.jobs, args.address)  # no ray installed: one line
     settings = planning_settings(args.time_budget)  # a positive, finite budget, checked before any trial
+    if preset:
+        settings = replace(settings, **preset.settings)
     check_output_dir(args.out)
-    registry = default_registry()
     specs = stack_specs(args, registry)
     out = Path(args.out)
     problems, family_of = [], {}  # family_of: generated problem name -> its family
@@ -215,8 +248,9 @@ def run(args) -> int:
         print()
         print(families)
         write_atomic(out / "families.md", families + "\n")
+    write_atomic(out / "cumulative_success.csv", csv_text(CUMULATIVE_FIELDS, cumulative_lines(rows)))
     figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
-    print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, "
+    print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, cumulative_success.csv, "
           f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
           + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
     if settings.time_budget < 300:

@@ -34,7 +34,10 @@ def listing(reg=None) -> dict:
     } for m in sorted(reg.methods.values(), key=lambda m: m.name)]
     families = [{"name": f.name, "plugin": f.plugin, "summary": f.summary}
                 for f in sorted(reg.families.values(), key=lambda f: f.name)]
-    return {"components": comps, "methods": methods, "families": families}
+    presets = [{"name": p.name, "plugin": p.plugin, "summary": p.summary, "problems": list(p.problems),
+                "stacks": {n: dict(d) for n, d in p.stacks.items()}, "trials": p.trials, "settings": dict(p.settings)}
+               for p in sorted(reg.presets.values(), key=lambda p: p.name)]
+    return {"components": comps, "methods": methods, "families": families, "presets": presets}
 
 
 def _plain(value):
@@ -60,6 +63,10 @@ def run(args) -> int:
         print(f"{'':<17}{parts}")
     for f in data["families"]:
         print(f"{'scene_family':<15} {f['name']:<20} [{f['plugin']}]  {f['summary']}")
+    for p in data["presets"]:
+        print(f"{'preset':<15} {p['name']:<20} [{p['plugin']}]  {p['summary']}")
+        print(f"{'':<17}problems {', '.join(p['problems'])}; {p['trials']} trials; settings {p['settings']}; "
+              f"stacks {', '.join(p['stacks'])}")
     if not data["components"] and not data["methods"] and not data["families"]:
         print("no plugins installed")
     return 0
