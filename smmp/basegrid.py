@@ -25,6 +25,7 @@ from __future__ import annotations
 import heapq
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Callable, Sequence
 
 import numpy as np
@@ -89,10 +90,12 @@ def _point_box_distance(p: np.ndarray, box: Box2D) -> np.ndarray:
     return outside + inside
 
 
+_SIGNS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
+
+
 def _box_corners(center: np.ndarray, half: np.ndarray, yaw: float) -> np.ndarray:
     """Corners (k, 4, 2) of boxes with centres (k, 2)."""
-    signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
-    local = signs * half
+    local = _SIGNS * half
     return center[:, None, :] + local @ _rot(yaw).T
 
 
@@ -557,7 +560,50 @@ class BaseFootprint:
         return blocked_predicate(self.obstacles, footprint=box, inflation=clearance)(np.asarray(xy, float))
 
     def free(self, x: float, y: float, yaw: float, clearance: float = 0.0) -> bool:
-        return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+        """The box at ``(x, y)`` with heading ``yaw`` keeps ``clearance`` from every obstacle.
+
+        Hot (every IK seed asks it): without a clearance, one separating-axis test against
+        all box obstacles at once (:meth:`_arrays`, built once) and one point-box distance
+        against all discs; the same tests as :meth:`blocked`, which a clearance uses."""
+        if clearance > 0:
+            return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+        corners, axes, extent, radii, discs = self._arrays
+        R = _rot(yaw)
+        half = np.asarray(self.half_extents, float)
+        centre = np.array([x, y], float)
+        if len(discs):  # disc centres in the box frame: the point-box distance of blocked_predicate
+            q = np.abs((discs - centre) @ R) - half
+            d = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(np.max(q, axis=1), 0.0)
+            if np.any(d < radii):
+                return False
+        if not len(corners):
+            return True
+        # separating axes: the footprint's two (its own extent there is centre ± half) and
+        # each obstacle's two (the obstacle's extent there is constant, see _arrays)
+        own_axes = R.T  # rows: the footprint's x and y axes
+        own = centre + _SIGNS * half @ own_axes  # (4, 2) corners
+        pb = corners @ own_axes.T  # (k, 4, 2): obstacle corners on the footprint's axes
+        mid = own_axes @ centre
+        sep = (pb.max(axis=1) < mid - half) | (pb.min(axis=1) > mid + half)  # (k, 2)
+        pa = own @ axes.reshape(-1, 2).T  # (4, 2k): footprint corners on the obstacles' axes
+        lo, hi = pa.min(axis=0).reshape(-1, 2), pa.max(axis=0).reshape(-1, 2)
+        sep |= (hi < extent[:, :, 0]) | (lo > extent[:, :, 1])
+        return bool(np.all(np.any(sep, axis=1)))
+
+    @cached_property
+    def _arrays(self):
+        """Box obstacles' corners (k, 4, 2), their two axes (k, 2, 2) and their extent along
+        them (k, 2, 2: min, max); disc radii and centres."""
+        boxes = [o for o in self.obstacles if isinstance(o, Box2D)]
+        discs = [o for o in self.obstacles if isinstance(o, Disc2D)]
+        corners = np.array([_box_corners(np.asarray(b.center, float)[None], np.asarray(b.half_extents, float),
+                                         b.yaw)[0] for b in boxes]).reshape(-1, 4, 2)
+        axes = np.array([[[math.cos(a), math.sin(a)] for a in (b.yaw, b.yaw + math.pi / 2)] for b in boxes])
+        axes = axes.reshape(-1, 2, 2)
+        proj = np.einsum("kci,kai->kac", corners, axes)  # (k, 2 axes, 4 corners)
+        extent = np.stack([proj.min(axis=2), proj.max(axis=2)], axis=2)  # (k, 2, [min, max])
+        return (corners, axes, extent, np.array([o.radius for o in discs], float),
+                np.array([o.center for o in discs], float).reshape(-1, 2))
 
 
 def yaw_schedule(footprint: BaseFootprint, points: np.ndarray, yaw_start: float, yaw_goal: float,

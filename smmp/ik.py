@@ -78,7 +78,8 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
             if since >= settings.stall_iterations:
                 break  # no progress: a local minimum away from the goal
         clear = True
-        if collision_margin is not None and (avoiding or _converged(akr, q, tight, settings)):
+        converged = _converged(akr, q, tight, settings)  # once per iteration: q is the same below
+        if collision_margin is not None and (avoiding or converged):
             avoiding = True  # collisions are only pushed apart near a solution: cheaper
             d, Jd, ids = distance_rows(akr.compiled, q, collision_margin)
             close = d < margins[ids]
@@ -87,7 +88,7 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
                 w = settings.collision_weight
                 r = np.concatenate([r, w * (d[close] - margins[ids][close])])
                 J = np.vstack([J, w * Jd[close]])
-        if clear and _converged(akr, q, tight, settings):
+        if clear and converged:
             return q, True
         Ja = J[:, mask]
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)

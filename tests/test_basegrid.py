@@ -240,3 +240,18 @@ def test_yaw_schedule_reports_a_gap_no_heading_fits():
     walls = (Box2D((0.0, 1.2), (0.05, 1.0)), Box2D((0.0, -1.2), (0.05, 1.0)))  # gap 0.4 m: too narrow
     pts = np.stack([np.linspace(-1.5, 1.5, 25), np.zeros(25)], axis=1)
     assert yaw_schedule(BaseFootprint(walls, (0.5, 0.3)), pts, 0.0, 0.0, (-np.pi, np.pi), 0.5) is None
+
+
+def test_the_footprint_fast_test_agrees_with_the_general_one():
+    """``BaseFootprint.free`` (all obstacles at once, the IK seeds' test) decides as
+    ``blocked`` does, for boxes at any yaw and discs."""
+    from smmp.basegrid import BaseFootprint, Disc2D
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        obstacles = tuple(Disc2D(tuple(rng.uniform(-3, 3, 2)), float(rng.uniform(0.05, 0.5))) if rng.random() < 0.3
+                          else Box2D(tuple(rng.uniform(-3, 3, 2)), tuple(rng.uniform(0.02, 1.0, 2)),
+                                     float(rng.uniform(-4, 4))) for _ in range(rng.integers(0, 8)))
+        fp = BaseFootprint(obstacles, tuple(rng.uniform(0.2, 0.5, 2)))
+        for x, y, yaw in rng.uniform(-4, 4, (200, 3)):
+            assert fp.free(x, y, yaw) == (not fp.blocked(np.array([[x, y]]), yaw)[0])

@@ -148,3 +148,57 @@ def test_collision_checks_after_distance_rows_still_see_every_pair(model):
         distance_rows(model, q, margin=0.01)  # a few candidates
         full = pair_distances(model, q)
         assert model.in_collision(q, margin=0.05) == bool((full.distance < 0.05).any())
+
+
+def test_many_configurations_at_once_equal_one_at_a_time(model):
+    """The batched query (the optimiser's collision rows) returns what single queries do,
+    also when the same pair is close at several configurations."""
+    from smmp.kinematics.collision import distance_rows_many
+
+    Q = np.array(random_configurations(model, 40, seed=21))
+    Q[20:] = Q[:20] + 1e-3  # pairs repeat across configurations
+    d, J, ids, rows = distance_rows_many(model, Q, 0.3)
+    assert np.all(np.diff(rows) >= 0)
+    for i, q in enumerate(Q):
+        d1, J1, ids1 = distance_rows(model, q, 0.3)
+        sel = rows == i
+        np.testing.assert_array_equal(ids[sel], ids1)
+        np.testing.assert_allclose(d[sel], d1, atol=1e-9)
+        np.testing.assert_allclose(J[sel], J1, atol=1e-9)
+
+
+def shapes_tree() -> KinematicTree:
+    """One moving link of every shape kind (box, cylinder, capsule, sphere) on an arm."""
+    from smmp.kinematics.tree import Cylinder
+
+    t = KinematicTree("shapes", "world")
+    t.add_link(Link("world"))
+    t.add_link(Link("slider", [Geometry(Box((0.9, 0.5, 0.3)), transform([0, 0, 0.15], [0, 0, 0.3]))]))
+    t.add_link(Link("l1", [Geometry(Cylinder(0.05, 0.6), transform([0, 0, 0.3]))]))
+    t.add_link(Link("l2", [Geometry(Capsule(0.04, 0.7), transform([0.35, 0, 0], [0, np.pi / 2, 0])),
+                           Geometry(Sphere(0.08), transform([0.7, 0, 0]))]))
+    t.add_joint(Joint("x", "prismatic", "world", "slider", transform([0, 0, 0.1]), X, -2, 2))
+    t.add_joint(Joint("yaw", "revolute", "slider", "l1", transform([0.2, 0, 0.3]), Z, -3, 3))
+    t.add_joint(Joint("pitch", "revolute", "l1", "l2", transform([0, 0, 0.6]), -Y, -3, 3))
+    return t
+
+
+def test_the_broad_phase_never_bounds_a_pair_above_its_distance():
+    """Both levels of the broad phase (one sphere per geometry; a cover of a few spheres)
+    are lower bounds of coal's signed distance, for every shape kind, static and self pairs."""
+    from smmp.kinematics.collision import _broadphase
+
+    c = compile_tree(shapes_tree(), static=[BOX, BALL])
+    bp = _broadphase(c)
+    assert bp.sphere_count[bp.sphere_count > 0].max() > 1  # long shapes are covered by several spheres
+    Q = np.array(random_configurations(c, 200, seed=8))
+    H = bp.poses(c, Q)
+    rows, pairs = np.repeat(np.arange(len(Q)), bp.npairs), np.tile(np.arange(bp.npairs), len(Q))
+    fine = bp._fine(H[..., :3, :3], H[..., :3, 3], rows, pairs).reshape(len(Q), bp.npairs)
+    exact = np.array([pair_distances(c, q).distance for q in Q])
+    assert np.all(fine <= np.maximum(exact, 0.0) + 1e-9)  # bounds of the separation, not of a depth
+    assert np.mean(exact - fine) < 0.2  # and tight enough to be worth it
+    for margin in (-0.05, 0.0, 0.05, 0.3):
+        for q in Q[:40]:
+            d, _, ids = distance_rows(c, q, margin)
+            assert set(ids.tolist()) == set(np.nonzero(pair_distances(c, q).distance < margin)[0].tolist())

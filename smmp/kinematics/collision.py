@@ -1,13 +1,18 @@
 """Signed distances, witness points and distance Jacobians of a :class:`CompiledModel`.
 
-Hot path of the trajectory optimiser (waypoints x iterations calls), so per-pair Python is
-kept to the pairs that matter: a numpy broad phase bounds every pair's distance from below
-(bounding sphere of each moving geometry vs the world-aligned bounding box of each static
-geometry, or vs the other moving geometry's sphere), and coal computes exact distances only
-for pairs whose bound is below the margin (one ``computeDistances`` call with just those
-pairs active; activation is restored afterwards, so ``computeCollisions`` sees all pairs). Reading a coal result from Python costs about as much as
-computing it (measured here: about 130 µs to read 102 results against 25 µs for the query),
-which is why we do not read all of them.
+Hot path of the trajectory optimiser (waypoints x iterations calls) and of IK, so per-pair
+Python is kept to the pairs that matter. A numpy broad phase bounds every pair's distance
+from below, at many configurations at once (:func:`distance_rows_many`: all waypoints of a
+trajectory in one call): level 1 with one bounding sphere per moving geometry against the
+world-aligned box of a static geometry or the other geometry's sphere, level 2 for the
+pairs level 1 leaves (when there are enough of them to pay) with a cover of a few spheres
+per geometry (:func:`_cover`), which is what a tucked arm's long capsules and the flat base
+box need. coal computes exact distances (one C++ call per candidate pair) only for pairs
+whose bound is below the margin, and Python reads only those: reading a coal result costs
+about as much as computing it (measured: about 130 µs to read 102 results against 25 µs
+for the query), which is why we do not read all of them. The Jacobian rows of every close
+pair of every configuration are one numpy expression. Collision activation is never
+changed, so ``computeCollisions`` always sees every pair.
 
 Conventions (coal): the normal ``n`` points from geometry 1 to geometry 2 of a pair and
 ``d = n . (p2 - p1)`` (negative when penetrating); points are in world coordinates. The
@@ -20,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -38,12 +44,23 @@ class PairDistances:
 
 
 class _BroadPhase:
-    """Per-model constants for the lower distance bounds and Jacobian masks (built once)."""
+    """Per-model constants of the two-level lower distance bounds (built once per model).
+
+    Level 1, every pair: one bounding sphere per moving geometry (around its local box)
+    against the world-aligned box of a static geometry, or against the other geometry's
+    sphere. Level 2, the pairs level 1 leaves below the margin: each moving geometry
+    covered by a few spheres (:func:`_cover`: a capsule by spheres along its axis, a box by
+    a grid of cells), the pair's bound the least over its spheres. A tucked arm's links
+    are long capsules close to each other and the base is a long flat box, where one
+    sphere each is far too loose. Both levels are lower bounds of the signed distance, so
+    the pairs below the margin are exactly those coal finds below it.
+    """
 
     def __init__(self, c: CompiledModel):
         gm, model = c.geom_model, c.model
         centres, radii, lo, hi, poses = [], [], [], [], []
-        for g in gm.geometryObjects:
+        cover_c, cover_r, cover_g = [], [], []
+        for k, g in enumerate(gm.geometryObjects):
             shape = g.geometry
             shape.computeLocalAABB()
             a, b = np.array(shape.aabb_local.min_), np.array(shape.aabb_local.max_)
@@ -53,11 +70,23 @@ class _BroadPhase:
             lo.append(a)
             hi.append(b)
             poses.append(M)
+            if g.parentJoint != 0:
+                cc, cr = _cover(shape, a, b)
+                cover_c.append(cc @ M[:3, :3].T + M[:3, 3])
+                cover_r.append(cr)
+                cover_g.append(np.full(len(cr), k))
         radii = np.array(radii)
         lo, hi, poses = np.array(lo).reshape(-1, 3), np.array(hi).reshape(-1, 3), np.array(poses).reshape(-1, 4, 4)
         self.geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
-        self.centre_local = np.array(centres).reshape(-1, 3, 1)
-        pg = c.pair_geoms
+        # the joints that carry geometry: their placements are all a bound needs
+        self.joints = np.unique(self.geom_joint[self.geom_joint > 0])
+        slot = np.zeros(model.njoints, dtype=int)
+        slot[self.joints] = np.arange(len(self.joints))
+        self.centre_local = np.array(centres).reshape(-1, 3)
+        self.geom_slot = slot[self.geom_joint]
+        pg = c.pair_geoms.copy()
+        swap = self.geom_joint[pg[:, 0]] == 0  # static geometry second
+        pg[swap] = pg[swap][:, ::-1]
         static = self.geom_joint[pg[:, 1]] == 0
         self.static_pairs, self.self_pairs = np.nonzero(static)[0], np.nonzero(~static)[0]
         sg = pg[self.static_pairs]
@@ -67,8 +96,17 @@ class _BroadPhase:
         mg = pg[self.self_pairs]
         self.m_a, self.m_b, self.m_r = mg[:, 0], mg[:, 1], radii[mg[:, 0]] + radii[mg[:, 1]]
         self.npairs = len(pg)
-        self.all_active = np.zeros((gm.ngeoms, gm.ngeoms), dtype=bool)
-        self.all_active[pg[:, 0], pg[:, 1]] = True
+        self.pair_first, self.pair_second = pg[:, 0], pg[:, 1]
+        self.is_static = static
+        # level 2: the cover spheres of every moving geometry
+        cover_g = np.concatenate(cover_g) if cover_g else np.zeros(0, int)
+        self.sphere_local = np.concatenate(cover_c).reshape(-1, 3) if cover_c else np.zeros((0, 3))
+        self.sphere_r = np.concatenate(cover_r) if cover_r else np.zeros(0)
+        self.sphere_slot = slot[self.geom_joint[cover_g]]
+        counts = np.bincount(cover_g, minlength=gm.ngeoms)
+        self.sphere_start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        self.sphere_count = counts
+        self.world_lo, self.world_hi = world_lo, world_hi
         # support[j, v] = 1 if velocity v moves joint j (rows of the world Jacobian to keep)
         self.support = np.zeros((model.njoints, model.nv))
         for j in range(1, model.njoints):
@@ -76,19 +114,119 @@ class _BroadPhase:
                 if s > 0:
                     self.support[j, model.joints[s].idx_v] = 1.0
 
-    def lower_bounds(self, c: CompiledModel) -> np.ndarray:
-        """A lower bound on each pair's distance, given the current ``c.data.oMi``."""
-        H = np.array([M.homogeneous for M in c.data.oMi.tolist()])[self.geom_joint]
-        centres = (H[:, :3, :3] @ self.centre_local)[:, :, 0] + H[:, :3, 3]
-        lb = np.empty(self.npairs)
+    def poses(self, c: CompiledModel, Q: np.ndarray) -> np.ndarray:
+        """``(m, joints, 4, 4)`` world placements of the geometry-carrying joints at each row of ``Q``."""
+        model, data = c.model, c.data
+        H = np.empty((len(Q), len(self.joints), 4, 4))
+        joints = self.joints.tolist()
+        for i, q in enumerate(Q):
+            pin.forwardKinematics(model, data, q)
+            oMi = data.oMi
+            H[i] = [oMi[j].homogeneous for j in joints]
+        return H
+
+    def candidates(self, H: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(rows, pairs)``: every (configuration, pair) whose lower bound is below ``margin``,
+        configurations in order, pairs ascending within each."""
+        R, t = H[..., :3, :3], H[..., :3, 3]  # (m, joints, 3, 3), (m, joints, 3)
+        slot = self.geom_slot
+        centres = np.einsum("mgij,gj->mgi", R[:, slot], self.centre_local) + t[:, slot]  # (m, geoms, 3)
+        lb = np.empty((len(H), self.npairs))
         if len(self.static_pairs):
-            p = centres[self.s_moving]
-            gap = np.maximum(self.s_lo - p, 0.0) + np.maximum(p - self.s_hi, 0.0)
-            lb[self.static_pairs] = np.sqrt(np.einsum("ki,ki->k", gap, gap)) - self.s_r
+            lb[:, self.static_pairs] = _box_gap(centres[:, self.s_moving], self.s_lo, self.s_hi) - self.s_r
         if len(self.self_pairs):
-            dc = centres[self.m_a] - centres[self.m_b]
-            lb[self.self_pairs] = np.sqrt(np.einsum("ki,ki->k", dc, dc)) - self.m_r
-        return lb
+            dc = centres[:, self.m_a] - centres[:, self.m_b]
+            lb[:, self.self_pairs] = np.sqrt(np.einsum("mki,mki->mk", dc, dc)) - self.m_r
+        # the bounds are bounds of the distance between separated shapes, not of a
+        # penetration depth: a pair closer than a negative margin is any pair in contact
+        below = max(margin, 0.0) + 1e-9
+        rows, pairs = np.nonzero(lb < below)
+        if len(rows) < FINE_MIN:
+            return rows, pairs
+        fine = self._fine(R, t, rows, pairs)
+        keep = fine < below
+        return rows[keep], pairs[keep]
+
+    def _fine(self, R, t, rows, pairs) -> np.ndarray:
+        """Level-2 bounds of the (configuration, pair) entries ``rows``, ``pairs``."""
+        used = np.unique(rows)
+        sl = self.sphere_slot
+        P = np.empty((len(R), len(sl), 3))  # world centres of every cover sphere, at the configurations used
+        P[used] = np.einsum("msij,sj->msi", R[used][:, sl], self.sphere_local) + t[used][:, sl]
+        out = np.empty(len(rows))
+        first, second = self.pair_first[pairs], self.pair_second[pairs]
+        st = self.is_static[pairs]
+        if np.any(st):
+            k = np.nonzero(st)[0]
+            g = first[k]
+            counts = self.sphere_count[g]
+            row, sph = _expand(counts, self.sphere_start[g])
+            b = second[k][row]
+            val = _box_gap(P[rows[k][row], sph], self.world_lo[b], self.world_hi[b]) - self.sphere_r[sph]
+            out[k] = np.minimum.reduceat(val, np.cumsum(counts) - counts)
+        if not np.all(st):
+            k = np.nonzero(~st)[0]
+            ga, gb = first[k], second[k]
+            nb = self.sphere_count[gb]
+            counts = self.sphere_count[ga] * nb
+            row, off = _expand(counts, np.zeros(len(k), int))
+            sa = self.sphere_start[ga][row] + off // nb[row]
+            sb = self.sphere_start[gb][row] + off % nb[row]
+            m = rows[k][row]
+            d = P[m, sa] - P[m, sb]
+            val = np.sqrt(np.einsum("ki,ki->k", d, d)) - self.sphere_r[sa] - self.sphere_r[sb]
+            out[k] = np.minimum.reduceat(val, np.cumsum(counts) - counts)
+        return out
+
+
+def _expand(counts: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For entries with ``counts[i]`` items each: the entry of every item and its index
+    ``starts[i] + 0..counts[i]-1``."""
+    row = np.repeat(np.arange(len(counts)), counts)
+    first = np.cumsum(counts) - counts
+    return row, starts[row] + np.arange(row.size) - first[row]
+
+
+def _box_gap(p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Distance from points to axis-aligned boxes (0 inside), over the last axis."""
+    gap = np.maximum(lo - p, 0.0) + np.maximum(p - hi, 0.0)
+    return np.sqrt(np.einsum("...i,...i->...", gap, gap))
+
+
+FINE_MIN = 40  # level 2 of the broad phase runs for at least this many level-1 candidates
+COVER_CELL = 0.1  # m: smallest cell of a box cover (level 2 of the broad phase)
+COVER_MAX = 3  # cells (or capsule pieces) per axis at most
+COVER_RATIO = 1.0  # cell side: this fraction of the smallest side of the box
+CAPSULE_RATIO = 1.5  # capsule pieces of half-length about this many radii
+
+
+def _cover(shape, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Spheres (centres in the geometry frame, radii) whose union contains ``shape``.
+
+    A sphere is itself. A capsule or cylinder (axis z): ``n`` spheres along the axis, each
+    around a piece of it of half-length ``h``, radius ``√(h² + r²)`` (a capsule's two end
+    spheres ``h + r``, to hold its caps). Anything else: a grid over its local box, cells
+    of about half the box's smallest side (at least ``COVER_CELL``), each cell's sphere
+    through its corners.
+    """
+    if isinstance(shape, coal.Sphere):
+        return np.zeros((1, 3)), np.array([shape.radius])
+    if isinstance(shape, (coal.Capsule, coal.Cylinder)):
+        r, L = float(shape.radius), float(shape.halfLength)
+        n = int(np.clip(np.ceil(L / max(CAPSULE_RATIO * r, 1e-3)), 1, COVER_MAX))
+        h = L / n
+        z = -L + h * (2 * np.arange(n) + 1)
+        radius = np.full(n, np.hypot(h, r))
+        if isinstance(shape, coal.Capsule):
+            radius[[0, -1]] = h + r
+        return np.stack([np.zeros(n), np.zeros(n), z], axis=1), radius
+    ext = hi - lo
+    cell = max(COVER_CELL, COVER_RATIO * float(ext.min()))
+    n = np.clip(np.ceil(ext / cell - 1e-9), 1, COVER_MAX).astype(int)
+    step = ext / n
+    axes = [lo[i] + step[i] * (np.arange(n[i]) + 0.5) for i in range(3)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return grid, np.full(len(grid), 0.5 * float(np.linalg.norm(step)))
 
 
 def _world_aabb(poses, lo, hi):
@@ -144,41 +282,64 @@ def pair_distances(c: CompiledModel, q, pair_ids=None) -> PairDistances:
     return _exact(c, ids)
 
 
-def close_pairs(c: CompiledModel, q, margin: float) -> PairDistances:
-    """Exact results for exactly the pairs with signed distance below ``margin``.
+def _close(c: CompiledModel, Q: np.ndarray, margin: float) -> tuple[np.ndarray, PairDistances, np.ndarray]:
+    """``(rows, pairs, J)``: every pair below ``margin`` at every row of ``Q`` (its row of
+    ``Q`` in ``rows``, rows in order, pairs ascending within a row) and its Jacobian row.
 
-    Only broad-phase candidates are computed (coal, in one C++ call, by activating just
-    those pairs for the call) and read; witness points only for pairs below the margin.
+    The broad phase bounds every pair at every configuration at once (numpy); coal then
+    computes (C++, one call per candidate) and Python reads only the candidates, witness
+    points only of the pairs below the margin; the Jacobian rows are one numpy expression
+    over all of them (:func:`_jacobian_rows`).
     """
-    q = np.asarray(q, dtype=float)
-    model, data, gm, gd = c.model, c.data, c.geom_model, c.geom_data
-    pin.computeJointJacobians(model, data, q)  # FK too; the Jacobian rows need data.J
     bp = _broadphase(c)
-    cand = np.nonzero(bp.lower_bounds(c) < margin)[0]
-    if len(cand) == 0:
-        return _empty()
-    active = np.zeros((gm.ngeoms, gm.ngeoms), dtype=bool)
-    pg = c.pair_geoms[cand]
-    active[pg[:, 0], pg[:, 1]] = True
-    gd.setActiveCollisionPairs(gm, active, True)
-    try:
-        pin.computeDistances(model, data, gm, gd, q)
-    finally:
-        gd.setActiveCollisionPairs(gm, bp.all_active, True)
-    results = gd.distanceResults
-    ids, dist, p1, p2, n = [], [], [], [], []
-    for k in cand.tolist():
-        r = results[k]
-        d = r.min_distance
-        if d < margin:
-            ids.append(k)
-            dist.append(d)
-            p1.append(r.getNearestPoint1())
-            p2.append(r.getNearestPoint2())
-            n.append(r.normal)
+    rows, pairs = bp.candidates(bp.poses(c, Q), margin)
+    if len(rows) == 0:
+        return np.zeros(0, dtype=int), _empty(), np.zeros((0, c.nq))
+    model, data, gm, gd = c.model, c.data, c.geom_model, c.geom_data
+    if len(Q) == 1:
+        starts, stops = [0], [len(rows)]
+    else:
+        cuts = (np.flatnonzero(rows[1:] != rows[:-1]) + 1).tolist()
+        starts, stops = [0, *cuts], [*cuts, len(rows)]
+    pair_list = pairs.tolist()
+    # witness points and normals are copied out at once: coal hands out views of its
+    # result, which the next configuration's query of the same pair overwrites
+    P1, P2, N = np.empty((len(rows), 3)), np.empty((len(rows), 3)), np.empty((len(rows), 3))
+    which, ids, dist, jacobians, configs = [], [], [], [], []
+    for a, b in zip(starts, stops):
+        i = int(rows[a])
+        pin.computeJointJacobians(model, data, Q[i])  # FK too; the Jacobian rows need data.J
+        pin.updateGeometryPlacements(model, data, gm, gd)
+        before = len(ids)
+        for k in pair_list[a:b]:
+            r = pin.computeDistance(gm, gd, k)
+            d = r.min_distance
+            if d < margin:
+                j = len(ids)
+                ids.append(k)
+                dist.append(d)
+                P1[j] = r.getNearestPoint1()
+                P2[j] = r.getNearestPoint2()
+                N[j] = r.normal
+        if len(ids) > before:
+            which.extend([len(jacobians)] * (len(ids) - before))
+            jacobians.append(data.J.reshape(6, model.nv).copy())  # eigenpy returns a vector when nv == 1
+            configs.append(i)
     m = len(ids)
-    return PairDistances(np.array(ids, dtype=int), np.array(dist, dtype=float), np.array(p1).reshape(m, 3),
-                         np.array(p2).reshape(m, 3), np.array(n).reshape(m, 3))
+    res = PairDistances(np.array(ids, dtype=int), np.array(dist, dtype=float), P1[:m], P2[:m], N[:m])
+    if m == 0:
+        return np.zeros(0, dtype=int), res, np.zeros((0, c.nq))
+    which = np.array(which)
+    J = jacobians[0] if len(jacobians) == 1 else np.array(jacobians)[which]  # (6, nv) or (m, 6, nv)
+    J = _jacobian_rows(_broadphase(c), c.pair_joints[res.pair_ids], J, res)
+    return np.array(configs)[which], res, J
+
+
+def close_pairs(c: CompiledModel, q, margin: float) -> PairDistances:
+    """Exact results for exactly the pairs with signed distance below ``margin`` (broad
+    phase, then coal on the candidates only; see :func:`_close`). Afterwards the joint
+    Jacobians in ``c.data`` are those at ``q`` whenever a pair is returned."""
+    return _close(c, np.asarray(q, dtype=float).reshape(1, -1), margin)[1]
 
 
 def _empty() -> PairDistances:
@@ -186,26 +347,43 @@ def _empty() -> PairDistances:
     return PairDistances(np.zeros(0, dtype=int), np.zeros(0), z, z.copy(), z.copy())
 
 
-def distance_jacobian(c: CompiledModel, res: PairDistances) -> np.ndarray:
-    """(k, nq) gradients of the distances in ``res``; joint Jacobians must be current.
+def _jacobian_rows(bp: _BroadPhase, joints: np.ndarray, J: np.ndarray, res: PairDistances) -> np.ndarray:
+    """Gradient rows of the distances in ``res``: ``joints`` (k, 2) carry the two
+    geometries of each pair, ``J`` (6, nv) or (k, 6, nv) is the world-frame joint
+    Jacobian ``data.J`` at each row's configuration.
 
-    With the world-frame joint Jacobian ``data.J`` (one read), a point ``p`` moved by joint
-    ``j`` has ``Jp = (J_lin + J_ang x p)`` on the columns supporting ``j``, so a row is
-    ``(n . J_lin + (p x n) . J_ang) * support[j]``; universe geometry has zero support.
+    A point ``p`` moved by joint ``j`` has ``Jp = (J_lin + J_ang x p)`` on the columns
+    supporting ``j``, so a row is ``(n . J_lin + (p x n) . J_ang) * support[j]``; universe
+    geometry has zero support.
     """
+    n = res.normal
+    if J.ndim == 2:
+        lin, a2, a1 = n @ J[:3], _cross(res.p2, n) @ J[3:], _cross(res.p1, n) @ J[3:]
+    else:
+        lin = np.einsum("ki,kij->kj", n, J[:, :3])
+        a2 = np.einsum("ki,kij->kj", _cross(res.p2, n), J[:, 3:])
+        a1 = np.einsum("ki,kij->kj", _cross(res.p1, n), J[:, 3:])
+    return (lin + a2) * bp.support[joints[:, 1]] - (lin + a1) * bp.support[joints[:, 0]]
+
+
+def distance_jacobian(c: CompiledModel, res: PairDistances) -> np.ndarray:
+    """(k, nq) gradients of the distances in ``res``; the joint Jacobians in ``c.data``
+    must be those at the configuration of ``res`` (see :func:`_jacobian_rows`)."""
     if len(res.pair_ids) == 0:
         return np.zeros((0, c.nq))
-    support = _broadphase(c).support
-    J = c.data.J.reshape(6, c.model.nv)  # eigenpy returns a vector when nv == 1
-    joints = c.pair_joints[res.pair_ids]
-    n = res.normal
-    lin = n @ J[:3]
-    r2 = (lin + _cross(res.p2, n) @ J[3:]) * support[joints[:, 1]]
-    r1 = (lin + _cross(res.p1, n) @ J[3:]) * support[joints[:, 0]]
-    return r2 - r1
+    return _jacobian_rows(_broadphase(c), c.pair_joints[res.pair_ids], c.data.J.reshape(6, c.model.nv), res)
 
 
 def distance_rows(c: CompiledModel, q, margin: float):
     """``(d, J, pair_ids)`` for the pairs closer than ``margin``: d (k,), J (k, nq), ids (k,)."""
-    res = close_pairs(c, q, margin)
-    return res.distance, distance_jacobian(c, res), res.pair_ids
+    _, res, J = _close(c, np.asarray(q, dtype=float).reshape(1, -1), margin)
+    return res.distance, J, res.pair_ids
+
+
+def distance_rows_many(c: CompiledModel, Q, margin: float):
+    """:func:`distance_rows` at every row of ``Q`` (m, nq) in one call: ``(d, J, pair_ids,
+    rows)``, each entry's row of ``Q`` in ``rows`` (rows in order, pairs ascending within
+    one). The broad phase runs once for all of them and the Jacobian rows are one numpy
+    expression, so this is much cheaper than ``m`` single calls."""
+    rows, res, J = _close(c, np.asarray(Q, dtype=float).reshape(-1, c.nq), margin)
+    return res.distance, J, res.pair_ids, rows

@@ -20,7 +20,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from smmp.kinematics.collision import distance_rows
+from smmp.kinematics.collision import distance_rows_many
 from smmp.optim.sqp import ConstraintGroup, SparsityPattern
 from smmp.validate import colliding_pair_ids, dense_samples
 
@@ -54,18 +54,29 @@ class CollisionSlots:
 
     def at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hinge values ``(K,)`` and Jacobian rows ``(K, len(dofs))`` at ``q``."""
-        d, J, ids = distance_rows(self.c, q, self.reach)
+        vals, jac = self.at_many(np.asarray(q, dtype=float)[None])
+        return vals[0], jac[0]
+
+    def at_many(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`at` at every row of ``Q`` (m, nq): values ``(m, K)``, rows ``(m, K, len(dofs))``,
+        from one batched distance query (:func:`~smmp.kinematics.collision.distance_rows_many`)."""
+        m = len(Q)
+        vals = np.full((m, self.K), UNUSED_SLOT)
+        jac = np.zeros((m, self.K, self.width))
+        d, J, ids, rows = distance_rows_many(self.c, Q, self.reach)
         if self.pairs is not None and len(ids):
             keep = self.pairs[ids]
-            d, J = d[keep], J[keep]
-            ids = ids[keep]
-        vals = np.full(self.K, UNUSED_SLOT)
-        jac = np.zeros((self.K, self.width))
+            d, J, ids, rows = d[keep], J[keep], ids[keep], rows[keep]
         if len(d):
             hinge = self.safe_of_pair[ids] - d
-            order = np.argsort(-hinge, kind="stable")[: self.K]
-            vals[: len(order)] = hinge[order]
-            jac[: len(order)] = -J[order][:, self.dofs]
+            order = np.lexsort((-hinge, rows))  # by configuration, most critical first (stable)
+            rows = rows[order]
+            first = np.searchsorted(rows, rows, side="left")
+            slot = np.arange(len(rows)) - first
+            take = slot < self.K
+            sel = order[take]
+            vals[rows[take], slot[take]] = hinge[sel]
+            jac[rows[take], slot[take]] = -J[sel][:, self.dofs]
         return vals, jac
 
 
@@ -75,11 +86,7 @@ def collision_group(slots: CollisionSlots, T: int, full: Full, waypoints: Sequen
     m, wps = slots.width, np.asarray(list(waypoints), dtype=int)
 
     def evaluate(x):
-        W = full(x)
-        vals = np.empty((len(wps), slots.K))
-        jac = np.empty((len(wps), slots.K, m))
-        for i, t in enumerate(wps.tolist()):
-            vals[i], jac[i] = slots.at(W[t])
+        vals, jac = slots.at_many(full(x)[wps])
         return vals.ravel(), jac
 
     pattern = SparsityPattern.waypoint_rows(T, m, slots.K, waypoints=wps)
@@ -91,22 +98,19 @@ def collision_between_group(slots: CollisionSlots, full: Full, seg_t: Sequence[i
     """Collision hinges at points inside segments: ``(1 − a) q_t + a q_{t+1}``; the Jacobian
     splits as ``(1 − a) ∂sd`` and ``a ∂sd`` over the two waypoints."""
     m = slots.width
-    st = [int(t) for t in seg_t]
-    sa = [float(a) for a in seg_a]
+    st = np.asarray([int(t) for t in seg_t], dtype=int)
+    sa = np.asarray([float(a) for a in seg_a], dtype=float)
 
     def evaluate(x):
         W = full(x)
-        vals = np.empty((len(st), slots.K))
+        vals, J = slots.at_many((1.0 - sa)[:, None] * W[st] + sa[:, None] * W[st + 1])
         jac = np.empty((len(st), slots.K, 2 * m))
-        for i, (t, a) in enumerate(zip(st, sa)):
-            v, J = slots.at((1.0 - a) * W[t] + a * W[t + 1])
-            vals[i] = v
-            jac[i, :, :m] = (1.0 - a) * J
-            jac[i, :, m:] = a * J
+        jac[:, :, :m] = (1.0 - sa)[:, None, None] * J
+        jac[:, :, m:] = sa[:, None, None] * J
         return vals.ravel(), jac
 
     cols = []
-    for t in st:
+    for t in st.tolist():
         cols.extend([np.arange(t * m, (t + 2) * m)] * slots.K)
     return ConstraintGroup("collision_between", "ineq", SparsityPattern.from_rows(cols), evaluate, weight=weight)
 
