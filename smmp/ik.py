@@ -34,7 +34,7 @@ class IKSettings:
 def _stacked(akr, q, goal):
     r, J = task_residual(akr, q, goal)
     if akr.chain_dim > 0:
-        rc, Jc = akr.chain_residual(q), akr.chain_jacobian(q)
+        rc, Jc = akr.chain_terms(q)
         r, J = np.concatenate([rc, r]), np.vstack([Jc, J])
     return r, J
 
@@ -78,7 +78,9 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
             if since >= settings.stall_iterations:
                 break  # no progress: a local minimum away from the goal
         clear = True
-        converged = _converged(akr, q, tight, settings)  # once per iteration: q is the same below
+        # once per iteration (q is the same below), the chain part from the residual at hand
+        chain = r[: akr.chain_dim]
+        converged = (not len(chain) or np.max(np.abs(chain)) <= settings.chain_tol) and goal_reached(akr, q, tight)
         if collision_margin is not None and (avoiding or converged):
             avoiding = True  # collisions are only pushed apart near a solution: cheaper
             d, Jd, ids = distance_rows(akr.compiled, q, collision_margin)

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -121,6 +122,17 @@ def _per_kind(akr, values, what: str) -> np.ndarray:
     return out
 
 
+@lru_cache(maxsize=64)
+def _fixed_parts(T: int, vel_w: tuple, acc_w: tuple, vmax: tuple, amax: tuple):
+    """The smoothness cost and the velocity/acceleration rows: the same for every problem of
+    one waypoint count and DoF weights (retries, refine passes, every action of a kind),
+    so built once (about 10 ms each time otherwise). Shared: never modified."""
+    n = len(vel_w)
+    P = smoothness_cost(T, n, np.array(vel_w), np.array(acc_w))
+    linear = stack_linear(velocity_limit_rows(T, n, np.array(vmax)), acceleration_limit_rows(T, n, np.array(amax)))
+    return P, linear
+
+
 @dataclass
 class _Samples:
     """Collision sample points: waypoints (t, 0) and points inside segments (t, a)."""
@@ -154,8 +166,10 @@ class TrajOptProblem:
             samples = _Samples(np.arange(1, T), seg_t, seg_a)
         self.samples = samples
 
-        P = smoothness_cost(T, n, _per_kind(akr, s.velocity_weights, "velocity_weights"),
-                            _per_kind(akr, s.acceleration_weights, "acceleration_weights"))
+        P, linear = _fixed_parts(T, tuple(_per_kind(akr, s.velocity_weights, "velocity_weights")),
+                                 tuple(_per_kind(akr, s.acceleration_weights, "acceleration_weights")),
+                                 tuple(_per_kind(akr, s.max_step, "max_step")),
+                                 tuple(_per_kind(akr, s.max_acceleration, "max_acceleration")))
         lb, ub = waypoint_bounds(T, self.c.lower, self.c.upper)
         q0 = np.clip(np.asarray(problem.q_start, dtype=float), self.c.lower, self.c.upper)
         lb, ub = pin_waypoint(lb, ub, n, 0, q0)
@@ -187,9 +201,6 @@ class TrajOptProblem:
             if len(samples.seg_t):
                 groups.append(collision_between_group(self.slots, full, samples.seg_t, samples.seg_a,
                                                       weight=s.collision_weight))
-        vmax = _per_kind(akr, s.max_step, "max_step")
-        amax = _per_kind(akr, s.max_acceleration, "max_acceleration")
-        linear = stack_linear(velocity_limit_rows(T, n, vmax), acceleration_limit_rows(T, n, amax))
         self.lb, self.ub = lb, ub
         self.sqp = SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups)
 
@@ -232,8 +243,9 @@ def polish(problem: MotionProblem, W: np.ndarray, iterations: int = 3) -> np.nda
         for _ in range(iterations):
             rs, Js = [], []
             if akr.chain_dim > 0:
-                rs.append(akr.chain_residual(q))
-                Js.append(akr.chain_jacobian(q))
+                rc, Jc = akr.chain_terms(q)
+                rs.append(rc)
+                Js.append(Jc)
             if last and pose_goal:
                 r, J = task_residual(akr, q, problem.goal)
                 rs.append(r)

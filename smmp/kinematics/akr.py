@@ -160,30 +160,36 @@ class AKR:
         if self.chain_dim == 0:
             return np.zeros(0)
         c = self.compiled
-        fid = c.link_frame[self.anchor_link]
         pin.forwardKinematics(c.model, c.data, np.asarray(q, dtype=float))
+        return self._chain_value(pin.updateFramePlacement(c.model, c.data, c.link_frame[self.anchor_link]))
+
+    def chain_jacobian(self, q) -> np.ndarray:
+        """(chain_dim, nq) analytic Jacobian of :meth:`chain_residual`."""
+        return self.chain_terms(q)[1]
+
+    def chain_terms(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`chain_residual` and :meth:`chain_jacobian` at ``q`` from one kinematics
+        pass (the optimiser's and IK's rows need both)."""
+        if self.chain_dim == 0:
+            return np.zeros(0), np.zeros((0, self.nq))
+        c = self.compiled
+        fid = c.link_frame[self.anchor_link]
+        pin.computeJointJacobians(c.model, c.data, np.asarray(q, dtype=float))  # includes forward kinematics
         oMa = pin.updateFramePlacement(c.model, c.data, fid)
+        if self.constraint == "fixed":
+            J = pin.getFrameJacobian(c.model, c.data, fid, pin.ReferenceFrame.LOCAL).reshape(6, c.model.nv)
+            M = self._anchor_inv * oMa
+            return pin.log6(M).vector, pin.Jlog6(M) @ J
+        J = pin.getFrameJacobian(c.model, c.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).reshape(6, c.model.nv)
+        v = oMa.rotation @ self._up
+        dv = -_skew(v) @ J[3:]  # d(R u) = omega x (R u)
+        return self._chain_value(oMa), np.vstack([J[2:3], dv[:2]])
+
+    def _chain_value(self, oMa) -> np.ndarray:
         if self.constraint == "fixed":
             return pin.log6(self._anchor_inv * oMa).vector
         v = oMa.rotation @ self._up
         return np.array([oMa.translation[2] - self.obj.root_pose[2, 3], v[0], v[1]])
-
-    def chain_jacobian(self, q) -> np.ndarray:
-        """(chain_dim, nq) analytic Jacobian of :meth:`chain_residual`."""
-        if self.chain_dim == 0:
-            return np.zeros((0, self.nq))
-        c = self.compiled
-        fid = c.link_frame[self.anchor_link]
-        q = np.asarray(q, dtype=float)
-        pin.computeJointJacobians(c.model, c.data, q)  # includes forward kinematics
-        oMa = pin.updateFramePlacement(c.model, c.data, fid)
-        if self.constraint == "fixed":
-            J = pin.getFrameJacobian(c.model, c.data, fid, pin.ReferenceFrame.LOCAL).reshape(6, c.model.nv)
-            return pin.Jlog6(self._anchor_inv * oMa) @ J
-        J = pin.getFrameJacobian(c.model, c.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).reshape(6, c.model.nv)
-        v = oMa.rotation @ self._up
-        dv = -_skew(v) @ J[3:]  # d(R u) = omega x (R u)
-        return np.vstack([J[2:3], dv[:2]])
 
 
 def _skew(v) -> np.ndarray:

@@ -125,8 +125,7 @@ def chain_group(akr, T: int, full: Full, waypoints: Sequence[int], weight: float
         vals = np.empty((len(wps), m))
         jac = np.empty((len(wps), m, n))
         for i, t in enumerate(wps):
-            jac[i] = akr.chain_jacobian(W[t])
-            vals[i] = akr.chain_residual(W[t])
+            vals[i], jac[i] = akr.chain_terms(W[t])
         return vals.ravel(), jac
 
     return ConstraintGroup("chain", "eq", SparsityPattern.waypoint_rows(T, n, m, waypoints=wps), evaluate,
