@@ -35,7 +35,9 @@ class Param:
     ``min``/``max`` bound ints, floats and every item of a ``list[float]`` (inclusive;
     ``min_open``/``max_open`` exclude the bound); ``lengths`` lists the allowed lengths of
     a list; ``choices`` the allowed values of a ``str`` (or of every item of a
-    ``list[str]``); floats must be finite unless ``finite`` is False.
+    ``list[str]``); floats must be finite unless ``finite`` is False. ``validate``, for
+    values a list cannot name (``qpsolvers:NAME``), returns why a value is refused (one
+    line) or ``""``.
     """
 
     name: str
@@ -49,6 +51,7 @@ class Param:
     max_open: bool = False
     lengths: tuple[int, ...] | None = None
     finite: bool = True
+    validate: Callable[[Any], str] | None = None
 
     def __post_init__(self) -> None:
         if self.type not in PARAM_TYPES:
@@ -91,6 +94,10 @@ class Param:
             if self.choices is not None and v not in self.choices:
                 allowed = ", ".join(map(str, self.choices))
                 raise SmmpError(f"{where}: {v!r} is not one of: {allowed}")
+            if self.validate is not None:
+                why = self.validate(v)
+                if why:
+                    raise SmmpError(f"{where}: {why}")
             if not isinstance(v, (int, float)) or isinstance(v, bool):
                 continue
             if self.finite and not math.isfinite(v):

@@ -360,3 +360,45 @@ def test_second_order_correction_speeds_up_sliding_along_an_equality_manifold():
     assert with_soc.converged
     assert any(h.soc and h.accepted for h in with_soc.history)
     assert with_soc.iterations < without.iterations
+
+
+# -- every QP solver one parameter away ------------------------------------------------
+
+def test_qpsolvers_backends_solve_the_same_sqp_as_piqp():
+    pytest.importorskip("clarabel")
+    from smmp.optim import bench_sqp
+
+    problem, x0 = bench_sqp.build_problem(20)
+    ref = solve_sqp(problem, x0, SQPSettings(qp_solver="piqp"))
+    got = solve_sqp(problem, x0, SQPSettings(qp_solver="qpsolvers:clarabel"))
+    assert ref.converged and got.converged and got.feasible
+    assert got.cost == pytest.approx(ref.cost, rel=1e-3)
+    # the two-sided rows became one-sided ones: the hard velocity limits still hold
+    assert got.linear_violation <= 1e-6
+    # and equality rows (a pinned waypoint through rows, not bounds) reach qpsolvers as A z = b
+    pinned = sqp.stack_linear(problem.linear, sqp.fixed_waypoint_rows(20, bench_sqp.N_DOF, 1, x0.reshape(20, -1)[1]))
+    with_eq = SQPProblem(P=problem.P, lb=problem.lb, ub=problem.ub, linear=pinned, groups=problem.groups)
+    r = solve_sqp(with_eq, x0, SQPSettings(qp_solver="qpsolvers:clarabel"))
+    assert r.feasible and np.max(np.abs(r.x.reshape(20, -1)[1] - x0.reshape(20, -1)[1])) < 1e-6
+
+
+@pytest.mark.parametrize("name, fragment", [
+    ("gurobi", "'gurobi' is not one of: piqp, osqp, qpsolvers:NAME"),
+    ("qpsolvers:nosuch", "qpsolvers has no solver 'nosuch'; it knows: clarabel,"),
+])
+def test_an_unknown_qp_solver_is_one_line_naming_the_choices(name, fragment):
+    why = sqp.qp_solver_problem(name)
+    assert fragment in why and "\n" not in why
+    with pytest.raises(ValueError, match="qp_solver"):
+        SQPSettings(qp_solver=name)
+
+
+def test_a_qpsolvers_solver_that_is_not_installed_says_which_package_installs_it(monkeypatch):
+    import qpsolvers
+
+    monkeypatch.setattr(qpsolvers, "available_solvers", [s for s in qpsolvers.available_solvers if s != "clarabel"])
+    assert sqp.qp_solver_problem("qpsolvers:clarabel") == (
+        "'qpsolvers:clarabel': the clarabel solver is not installed; pip install 'smmp[qp]'")
+    monkeypatch.setattr(qpsolvers, "available_solvers", [s for s in qpsolvers.available_solvers if s != "quadprog"])
+    assert sqp.qp_solver_problem("qpsolvers:quadprog").endswith("pip install quadprog")
+    assert sqp.qp_solver_problem("piqp") == sqp.qp_solver_problem("osqp") == ""

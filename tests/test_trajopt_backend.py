@@ -185,3 +185,11 @@ def test_trajopt_and_akr_are_registered():
     assert (choices["initialiser"].name, choices["motion_backend"].name) == ("astar", "trajopt")
     backend = comp.create({"waypoints": 12})
     assert backend.settings.waypoints == 12
+
+
+def test_a_qpsolvers_backend_plans_the_doorway_too():
+    pytest.importorskip("clarabel")
+    problem = doorway_problem()
+    result = TrajOptBackend(qp_solver="qpsolvers:clarabel").solve(problem, doorway_query(), AStarInitialiser())
+    assert result.success, result.reason
+    assert validate(problem, result.trajectory).success

@@ -24,7 +24,8 @@ The problem handed to :func:`smmp.optim.sqp.solve_sqp` is
   the dense post-check below adds them only where they are needed.
 
 QPs are solved by PIQP by default (``qp_solver``; OSQP's ADMM needed ~1000 iterations on
-these LP-like l1 QPs, see ``sqp._PIQPQP``). The initial trajectory of an action with a
+these LP-like l1 QPs, see ``sqp._PIQPQP``); ``qpsolvers:NAME`` runs the same SQP through any
+solver qpsolvers offers (``sqp._QpsolversQP``). The initial trajectory of an action with a
 chain constraint is first projected onto the chain manifold (``project_initial``).
 
 After each SQP solve the waypoints are polished onto the chain manifold (and the final one
@@ -57,6 +58,7 @@ from smmp.optim.sqp import (
     SQPSettings,
     acceleration_limit_rows,
     pin_waypoint,
+    qp_solver_problem,
     smoothness_cost,
     solve_sqp,
     stack_linear,
@@ -95,7 +97,7 @@ class TrajOptSettings:
     min_improve_frac: float = 1e-3  # stop when the predicted merit gain is below this fraction
     trust_region: float = 0.1
     penalty_initial: float = 10.0
-    qp_solver: str = "piqp"  # "piqp" (interior point, robust on these LP-like QPs) or "osqp"
+    qp_solver: str = "piqp"  # "piqp" (interior point, robust on these LP-like QPs), "osqp" or "qpsolvers:NAME"
     qp_eps: float = 1e-3
     qp_max_iter: int = 4000
     osqp_settings: dict = field(default_factory=dict)  # passed through to OSQP (not a component parameter)
@@ -103,6 +105,9 @@ class TrajOptSettings:
     def __post_init__(self):
         if self.waypoints < 3:
             raise ValueError("trajopt: waypoints must be >= 3")
+        why = qp_solver_problem(self.qp_solver)
+        if why:
+            raise ValueError(f"trajopt: qp_solver {why}")
 
 
 def _per_kind(akr, values, what: str) -> np.ndarray:

@@ -24,6 +24,12 @@ def _factory(**params):
     return TrajOptBackend(**params)
 
 
+def _qp_solver_problem(name: str) -> str:
+    from smmp.optim.sqp import qp_solver_problem
+
+    return qp_solver_problem(name)
+
+
 def params() -> tuple[Param, ...]:
     d = _defaults()
     kinds = "[base x/y, base yaw, arm, object]"
@@ -51,12 +57,13 @@ def params() -> tuple[Param, ...]:
         Param("constraint_tolerance", "float", d.constraint_tolerance, "SQP feasibility tolerance", min=0, min_open=True),
         Param("trust_region", "float", d.trust_region, "initial trust region (m, rad)", min=0, min_open=True),
         Param("penalty_initial", "float", d.penalty_initial, "initial l1 penalty coefficient (authors: 10)", min=0, min_open=True),
-        Param("qp_solver", "str", d.qp_solver, "QP of each convexification: piqp (interior point) or osqp "
-              "(ADMM, set up once and warm-started)", choices=("piqp", "osqp")),
+        Param("qp_solver", "str", d.qp_solver, "QP of each convexification: piqp (interior point), osqp "
+              "(ADMM, set up once and warm-started) or qpsolvers:NAME (any solver qpsolvers offers, "
+              "e.g. qpsolvers:clarabel; pip install 'smmp[qp]')", validate=_qp_solver_problem),
     )
 
 
 @hookimpl
 def smmp_motion_backends():
     return [Component("motion_backend", "trajopt", _factory, params(),
-                      summary="TrajOpt-style SQP over the AKR waypoints (l1 penalties, trust region; PIQP or OSQP)")]
+                      summary="TrajOpt-style SQP over the AKR waypoints (l1 penalties, trust region; PIQP, OSQP or any qpsolvers solver)")]

@@ -21,7 +21,10 @@ convex QP (the l1 terms become slack variables)
 
 The QP's constraint matrix has one sparsity pattern for the whole solve, so OSQP is set
 up once and every later QP is ``update(q=, l=, u=, Ax=)`` + a warm-started solve; the
-Jacobian values are scattered into ``A.data`` through index maps computed at setup.
+Jacobian values are scattered into ``A.data`` through index maps computed at setup. PIQP
+(``qp_solver="piqp"``) keeps its own fixed pattern the same way; ``"qpsolvers:NAME"`` hands
+each QP to any solver of qpsolvers, warm-started from the previous solution
+(:func:`qp_solver_problem` says why a name cannot run).
 
 Trust region (as TrajOpt's ``BasicTrustRegionSQP``): ratio = actual / predicted merit
 improvement; below ``improve_ratio_threshold`` the step is rejected and Δ shrinks, else
@@ -51,6 +54,7 @@ __all__ = [
     "SQPResult",
     "QPRecord",
     "solve_sqp",
+    "qp_solver_problem",
     "difference_matrix",
     "smoothness_cost",
     "quadratic_cost",
@@ -268,8 +272,8 @@ class SQPSettings:
     qp_eps_rel: float = 1e-3
     qp_max_iter: int = 4000
     qp_polish: bool = False
-    osqp_settings: dict = field(default_factory=dict)  # passed to OSQP.setup as is
-    qp_solver: str = "osqp"  # or "piqp" (needs the piqp package; see _PIQPQP)
+    osqp_settings: dict = field(default_factory=dict)  # solver-specific settings, passed as given (OSQP.setup, PIQP, qpsolvers)
+    qp_solver: str = "osqp"  # or "piqp" (see _PIQPQP), or "qpsolvers:NAME" (see _QpsolversQP, qp_solver_problem)
     second_order_correction: bool = True
     record_history: bool = True
 
@@ -282,6 +286,9 @@ class SQPSettings:
             raise ValueError("SQPSettings: need penalty_initial > 0 and penalty_increase > 1")
         if self.max_iterations < 1:
             raise ValueError("SQPSettings: max_iterations must be >= 1")
+        problem = qp_solver_problem(self.qp_solver)
+        if problem:
+            raise ValueError(f"SQPSettings: qp_solver {problem}")
 
 
 @dataclass
@@ -688,27 +695,31 @@ class _QPResult:
         self.x, self.y, self.info = x, y, self._Info(status, iters)
 
 
-class _PIQPQP(_QP):
-    """The same QP solved by PIQP (sparse proximal interior point; ``qp_solver="piqp"``).
+class _SplitQP(_QP):
+    """The QP in the form of PIQP and qpsolvers: box/trust rows and ``s >= 0`` become
+    variable bounds, every other row a two-sided row of ``G``. ``G`` keeps one sparsity
+    pattern for the whole solve; its values are gathered from ``Ax`` in place through an
+    index map built once (no slicing of the constraint matrix per convexification)."""
 
-    Added for the trajopt backend: the l1-penalty QPs are LP-like, where OSQP's ADMM
-    needed ~1000 iterations (65 ms) per solve on a 30 x 10 door-opening problem while PIQP
-    needed 14 (17 ms), with exact solutions. Box/trust rows and ``s >= 0`` become PIQP's
-    variable bounds, all other rows two-sided ``G`` rows; the sparsity stays fixed, so
-    re-solves are ``update`` calls. PIQP has no time limit: the loop's deadline applies
-    between solves.
-    """
+    _G = None
 
-    def solve(self, time_limit: float, matrix_changed: bool):
-        import piqp
-
-        s = self.settings
+    def _split(self, matrix_changed: bool):
+        """``(G, l, u, xl, xu)`` of the current QP (``±inf`` where a side is open)."""
         N, nz = self.N, self.nz
-        keep = self._keep_rows()
-        if self.solver is None or matrix_changed or not hasattr(self, "_G"):
-            A = sp.csc_matrix((self.Ax, self.A_indices, self.A_indptr), shape=(self.m, nz))
-            self._G = A[keep].tocsc()
-            self._G.sort_indices()
+        if self._G is None:
+            keep = np.ones(self.m, bool)
+            keep[: N] = False  # box / trust region -> variable bounds
+            keep[self.r_sl] = False  # s >= 0 -> variable bounds
+            self._keep = np.nonzero(keep)[0]
+            marker = sp.csc_matrix((np.arange(1.0, self.Ax.size + 1), self.A_indices, self.A_indptr),
+                                   shape=(self.m, nz))[self._keep].tocsc()
+            marker.sort_indices()
+            self._G_map = marker.data.astype(np.int64) - 1  # G.data[k] = Ax[_G_map[k]]
+            self._G = sp.csc_matrix((self.Ax[self._G_map], marker.indices, marker.indptr), shape=marker.shape)
+            self._Pfull = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
+        elif matrix_changed:
+            self._G.data[:] = self.Ax[self._G_map]
+        keep = self._keep
         l, u = self.l[keep].copy(), self.u[keep].copy()
         l[l <= -_OSQP_INF] = -np.inf
         u[u >= _OSQP_INF] = np.inf
@@ -717,8 +728,26 @@ class _PIQPQP(_QP):
         xl[:N] = np.where(self.l[:N] <= -_OSQP_INF, -np.inf, self.l[:N])
         xu[:N] = np.where(self.u[:N] >= _OSQP_INF, np.inf, self.u[:N])
         xl[N + self.me:] = 0.0
+        return self._G, l, u, xl, xu
+
+
+class _PIQPQP(_SplitQP):
+    """The same QP solved by PIQP (sparse proximal interior point; ``qp_solver="piqp"``).
+
+    Added for the trajopt backend: the l1-penalty QPs are LP-like, where OSQP's ADMM
+    needed ~1000 iterations (65 ms) per solve on a 30 x 10 door-opening problem while PIQP
+    needed 14 (17 ms), with exact solutions. Box/trust rows and ``s >= 0`` become PIQP's
+    variable bounds, all other rows two-sided ``G`` rows (:class:`_SplitQP`); the sparsity
+    stays fixed, so re-solves are ``update`` calls. PIQP has no time limit: the loop's
+    deadline applies between solves.
+    """
+
+    def solve(self, time_limit: float, matrix_changed: bool):
+        import piqp
+
+        s = self.settings
+        G, l, u, xl, xu = self._split(matrix_changed)
         if self.solver is None:
-            self._Pfull = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
             self.solver = piqp.SparseSolver()
             st = self.solver.settings
             st.verbose = False
@@ -727,10 +756,10 @@ class _PIQPQP(_QP):
             st.max_iter = min(int(s.qp_max_iter), 250)
             for k, v in s.osqp_settings.items():  # solver-specific settings, passed as given
                 setattr(st, k, v)
-            self.solver.setup(self._Pfull, self.q.copy(), None, None, self._G, l, u, xl, xu)
+            self.solver.setup(self._Pfull, self.q.copy(), None, None, G, l, u, xl, xu)
         else:
             self.solver.update(P=None, c=self.q.copy(), A=None, b=None,
-                               G=self._G if matrix_changed else None, h_l=l, h_u=u, x_l=xl, x_u=xu)
+                               G=G if matrix_changed else None, h_l=l, h_u=u, x_l=xl, x_u=xu)
         status = self.solver.solve()
         res = self.solver.result
         name = {piqp.PIQP_SOLVED: "solved", piqp.PIQP_MAX_ITER_REACHED: "maximum iterations reached",
@@ -739,13 +768,79 @@ class _PIQPQP(_QP):
         x = np.array(res.x) if status in (piqp.PIQP_SOLVED, piqp.PIQP_MAX_ITER_REACHED) else None
         return _QPResult(x, None, name, int(res.info.iter))
 
-    def _keep_rows(self) -> np.ndarray:
-        if not hasattr(self, "_keep"):
-            keep = np.ones(self.m, bool)
-            keep[: self.N] = False  # box / trust region -> variable bounds
-            keep[self.r_sl] = False  # s >= 0 -> variable bounds
-            self._keep = np.nonzero(keep)[0]
-        return self._keep
+
+QPSOLVERS_PREFIX = "qpsolvers:"
+#: pip packages of the qpsolvers backends smmp names in its errors (the ``qp`` extra has
+#: clarabel, highspy and proxsuite); qpsolvers' own documentation lists the others.
+QPSOLVERS_PACKAGES = {"clarabel": "clarabel", "highs": "highspy", "proxqp": "proxsuite", "daqp": "daqp",
+                      "quadprog": "quadprog", "qpalm": "qpalm", "scs": "scs", "ecos": "ecos", "cvxopt": "cvxopt",
+                      "osqp": "osqp", "piqp": "piqp", "gurobi": "gurobipy", "mosek": "mosek", "hpipm": "hpipm-python",
+                      "qpswift": "qpSWIFT", "kvxopt": "kvxopt", "copt": "coptpy", "qpax": "qpax"}
+QP_SOLVERS = ("piqp", "osqp")  # the fast paths; anything else is "qpsolvers:NAME"
+
+
+def qp_solver_problem(name: str) -> str:
+    """Why ``qp_solver = name`` cannot run here (one line), or ``""`` when it can.
+
+    ``piqp`` and ``osqp`` are the fast paths; ``qpsolvers:NAME`` runs the same SQP through
+    any solver qpsolvers offers. A name qpsolvers does not know, or one whose package is not
+    installed, is explained with the pip package (or the extra) that installs it."""
+    if name in QP_SOLVERS:
+        return ""
+    if not name.startswith(QPSOLVERS_PREFIX):
+        return f"{name!r} is not one of: {', '.join(QP_SOLVERS)}, {QPSOLVERS_PREFIX}NAME (any solver qpsolvers offers)"
+    solver = name[len(QPSOLVERS_PREFIX):]
+    import qpsolvers
+    import qpsolvers.solvers
+
+    known = sorted(n[: -len("_solve_problem")] for n in dir(qpsolvers.solvers) if n.endswith("_solve_problem"))
+    if solver not in known:
+        return f"{name!r}: qpsolvers has no solver {solver!r}; it knows: {', '.join(known)}"
+    if solver not in qpsolvers.available_solvers:
+        package = QPSOLVERS_PACKAGES.get(solver)
+        how = (f"pip install 'smmp[qp]'" if solver in ("clarabel", "highs", "proxqp") else
+               f"pip install {package}" if package else "install its package (see qpsolvers' documentation)")
+        return f"{name!r}: the {solver} solver is not installed; {how}"
+    return ""
+
+
+class _QpsolversQP(_SplitQP):
+    """The same QP through any solver of qpsolvers (``qp_solver="qpsolvers:NAME"``).
+
+    qpsolvers takes one-sided rows: the two-sided rows of :class:`_SplitQP` become
+    ``G z <= h`` (their finite sides), equality rows ``A z = b``, bounds stay bounds. Each
+    QP is a new ``solve_problem`` call (qpsolvers keeps no solver between calls), warm
+    started from the previous QP's solution (``initvals``; solvers that cannot use it
+    ignore it). ``osqp_settings`` are passed to the solver as keyword arguments. No time
+    limit: the loop's deadline applies between solves.
+    """
+
+    def __init__(self, problem, eq, ineq, settings):
+        super().__init__(problem, eq, ineq, settings)
+        self.name = settings.qp_solver[len(QPSOLVERS_PREFIX):]
+        self._x = None
+
+    def solve(self, time_limit: float, matrix_changed: bool):
+        import qpsolvers
+
+        G, l, u, xl, xu = self._split(matrix_changed)
+        eq = np.isfinite(l) & (l == u)
+        up, lo = np.isfinite(u) & ~eq, np.isfinite(l) & ~eq
+        rows_up, rows_lo, rows_eq = np.nonzero(up)[0], np.nonzero(lo)[0], np.nonzero(eq)[0]
+        Gr = G.tocsr()
+        ineq = sp.vstack([Gr[rows_up], -Gr[rows_lo]], format="csc")
+        h = np.concatenate([u[rows_up], -l[rows_lo]])
+        A = Gr[rows_eq].tocsc() if len(rows_eq) else None
+        b = u[rows_eq] if len(rows_eq) else None
+        qp = qpsolvers.Problem(self._Pfull, self.q.copy(), ineq, h, A, b, xl, xu)
+        try:
+            sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **self.settings.osqp_settings)
+        except Exception as exc:  # a backend's own error on this QP: a failed solve, not a crash
+            return _QPResult(None, None, f"{self.name}: {type(exc).__name__}: {exc}"[:200], 0)
+        if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):
+            return _QPResult(None, None, f"{self.name}: no solution", 0)
+        self._x = np.array(sol.x, dtype=float)
+        return _QPResult(self._x.copy(), None, "solved", 0)
 
 
 _OK_QP = {"solved", "solved inaccurate", "maximum iterations reached"}
@@ -851,7 +946,8 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
             and np.all(np.isfinite(eq_J)) and np.all(np.isfinite(in_J))):
         raise ValueError("solve_sqp: constraint callbacks returned non-finite values at the initial guess")
 
-    qp = (_PIQPQP if s.qp_solver == "piqp" else _QP)(problem, eq, ineq, s)
+    qp = (_PIQPQP if s.qp_solver == "piqp" else _QpsolversQP if s.qp_solver.startswith(QPSOLVERS_PREFIX)
+          else _QP)(problem, eq, ineq, s)
     mu = s.penalty_initial
     qp.set_penalty(mu)
     w_eq, w_in = eq.row_weights, ineq.row_weights
