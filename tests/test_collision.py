@@ -184,20 +184,16 @@ def shapes_tree() -> KinematicTree:
 
 
 def test_the_broad_phase_never_bounds_a_pair_above_its_distance():
-    """Both levels of the broad phase (one sphere per geometry; a cover of a few spheres)
-    are lower bounds of coal's signed distance, for every shape kind, static and self pairs."""
+    """The broad phase's bounds are lower bounds of coal's separation, for every shape
+    kind, static and self pairs, at many configurations at once."""
     from smmp.kinematics.collision import _broadphase
 
     c = compile_tree(shapes_tree(), static=[BOX, BALL])
     bp = _broadphase(c)
-    assert bp.sphere_count[bp.sphere_count > 0].max() > 1  # long shapes are covered by several spheres
     Q = np.array(random_configurations(c, 200, seed=8))
-    H = bp.poses(c, Q)
-    rows, pairs = np.repeat(np.arange(len(Q)), bp.npairs), np.tile(np.arange(bp.npairs), len(Q))
-    fine = bp._fine(H[..., :3, :3], H[..., :3, 3], rows, pairs).reshape(len(Q), bp.npairs)
+    lb = bp.lower_bounds(bp.poses(c, Q))
     exact = np.array([pair_distances(c, q).distance for q in Q])
-    assert np.all(fine <= np.maximum(exact, 0.0) + 1e-9)  # bounds of the separation, not of a depth
-    assert np.mean(exact - fine) < 0.2  # and tight enough to be worth it
+    assert np.all(lb <= np.maximum(exact, 0.0) + 1e-9)  # bounds of the separation, not of a depth
     for margin in (-0.05, 0.0, 0.05, 0.3):
         for q in Q[:40]:
             d, _, ids = distance_rows(c, q, margin)

@@ -3,12 +3,10 @@
 Hot path of the trajectory optimiser (waypoints x iterations calls) and of IK, so per-pair
 Python is kept to the pairs that matter. A numpy broad phase bounds every pair's distance
 from below, at many configurations at once (:func:`distance_rows_many`: all waypoints of a
-trajectory in one call): level 1 with one bounding sphere per moving geometry against the
-world-aligned box of a static geometry or the other geometry's sphere, level 2 for the
-pairs level 1 leaves (when there are enough of them to pay) with a cover of a few spheres
-per geometry (:func:`_cover`), which is what a tucked arm's long capsules and the flat base
-box need. coal computes exact distances (one C++ call per candidate pair) only for pairs
-whose bound is below the margin, and Python reads only those: reading a coal result costs
+trajectory in one call), one bounding sphere per moving geometry against the world-aligned
+box of a static geometry or the other geometry's sphere (see :class:`_BroadPhase`). coal
+computes exact distances (one C++ call per candidate pair) only for pairs whose bound is
+below the margin, and Python reads only those below it: reading a coal result costs
 about as much as computing it (measured: about 130 µs to read 102 results against 25 µs
 for the query), which is why we do not read all of them. The Jacobian rows of every close
 pair of every configuration are one numpy expression. Collision activation is never
@@ -25,7 +23,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import coal
 import numpy as np
 import pinocchio as pin
 
@@ -44,23 +41,22 @@ class PairDistances:
 
 
 class _BroadPhase:
-    """Per-model constants of the two-level lower distance bounds (built once per model).
+    """Per-model constants of the lower distance bounds (built once per model): one
+    bounding sphere per moving geometry (around its local box) against the world-aligned
+    box of a static geometry, or against the other geometry's sphere.
 
-    Level 1, every pair: one bounding sphere per moving geometry (around its local box)
-    against the world-aligned box of a static geometry, or against the other geometry's
-    sphere. Level 2, the pairs level 1 leaves below the margin: each moving geometry
-    covered by a few spheres (:func:`_cover`: a capsule by spheres along its axis, a box by
-    a grid of cells), the pair's bound the least over its spheres. A tucked arm's links
-    are long capsules close to each other and the base is a long flat box, where one
-    sphere each is far too loose. Both levels are lower bounds of the signed distance, so
-    the pairs below the margin are exactly those coal finds below it.
+    Loose for a tucked arm's self pairs and the long base box (on the door and drawer
+    trajectories about 20 candidates per configuration for 6 pairs within the optimiser's
+    margin), but a candidate that turns out far costs one coal call (about 0.5 µs) and is
+    never read; a tighter second level (each geometry covered by a few spheres) cut the
+    candidates to about 10 and cost more numpy time than the coal calls it saved (1.4 ms
+    against 1.2 ms per 29-waypoint query), so there is none.
     """
 
     def __init__(self, c: CompiledModel):
         gm, model = c.geom_model, c.model
         centres, radii, lo, hi, poses = [], [], [], [], []
-        cover_c, cover_r, cover_g = [], [], []
-        for k, g in enumerate(gm.geometryObjects):
+        for g in gm.geometryObjects:
             shape = g.geometry
             shape.computeLocalAABB()
             a, b = np.array(shape.aabb_local.min_), np.array(shape.aabb_local.max_)
@@ -70,11 +66,6 @@ class _BroadPhase:
             lo.append(a)
             hi.append(b)
             poses.append(M)
-            if g.parentJoint != 0:
-                cc, cr = _cover(shape, a, b)
-                cover_c.append(cc @ M[:3, :3].T + M[:3, 3])
-                cover_r.append(cr)
-                cover_g.append(np.full(len(cr), k))
         radii = np.array(radii)
         lo, hi, poses = np.array(lo).reshape(-1, 3), np.array(hi).reshape(-1, 3), np.array(poses).reshape(-1, 4, 4)
         self.geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
@@ -96,17 +87,6 @@ class _BroadPhase:
         mg = pg[self.self_pairs]
         self.m_a, self.m_b, self.m_r = mg[:, 0], mg[:, 1], radii[mg[:, 0]] + radii[mg[:, 1]]
         self.npairs = len(pg)
-        self.pair_first, self.pair_second = pg[:, 0], pg[:, 1]
-        self.is_static = static
-        # level 2: the cover spheres of every moving geometry
-        cover_g = np.concatenate(cover_g) if cover_g else np.zeros(0, int)
-        self.sphere_local = np.concatenate(cover_c).reshape(-1, 3) if cover_c else np.zeros((0, 3))
-        self.sphere_r = np.concatenate(cover_r) if cover_r else np.zeros(0)
-        self.sphere_slot = slot[self.geom_joint[cover_g]]
-        counts = np.bincount(cover_g, minlength=gm.ngeoms)
-        self.sphere_start = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        self.sphere_count = counts
-        self.world_lo, self.world_hi = world_lo, world_hi
         # support[j, v] = 1 if velocity v moves joint j (rows of the world Jacobian to keep)
         self.support = np.zeros((model.njoints, model.nv))
         for j in range(1, model.njoints):
@@ -125,9 +105,8 @@ class _BroadPhase:
             H[i] = [oMi[j].homogeneous for j in joints]
         return H
 
-    def candidates(self, H: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
-        """``(rows, pairs)``: every (configuration, pair) whose lower bound is below ``margin``,
-        configurations in order, pairs ascending within each."""
+    def lower_bounds(self, H: np.ndarray) -> np.ndarray:
+        """``(m, pairs)`` lower bounds of every pair's separation at each configuration of ``H``."""
         R, t = H[..., :3, :3], H[..., :3, 3]  # (m, joints, 3, 3), (m, joints, 3)
         slot = self.geom_slot
         centres = np.einsum("mgij,gj->mgi", R[:, slot], self.centre_local) + t[:, slot]  # (m, geoms, 3)
@@ -137,96 +116,20 @@ class _BroadPhase:
         if len(self.self_pairs):
             dc = centres[:, self.m_a] - centres[:, self.m_b]
             lb[:, self.self_pairs] = np.sqrt(np.einsum("mki,mki->mk", dc, dc)) - self.m_r
-        # the bounds are bounds of the distance between separated shapes, not of a
-        # penetration depth: a pair closer than a negative margin is any pair in contact
-        below = max(margin, 0.0) + 1e-9
-        rows, pairs = np.nonzero(lb < below)
-        if len(rows) < FINE_MIN:
-            return rows, pairs
-        fine = self._fine(R, t, rows, pairs)
-        keep = fine < below
-        return rows[keep], pairs[keep]
+        return lb
 
-    def _fine(self, R, t, rows, pairs) -> np.ndarray:
-        """Level-2 bounds of the (configuration, pair) entries ``rows``, ``pairs``."""
-        used = np.unique(rows)
-        sl = self.sphere_slot
-        P = np.empty((len(R), len(sl), 3))  # world centres of every cover sphere, at the configurations used
-        P[used] = np.einsum("msij,sj->msi", R[used][:, sl], self.sphere_local) + t[used][:, sl]
-        out = np.empty(len(rows))
-        first, second = self.pair_first[pairs], self.pair_second[pairs]
-        st = self.is_static[pairs]
-        if np.any(st):
-            k = np.nonzero(st)[0]
-            g = first[k]
-            counts = self.sphere_count[g]
-            row, sph = _expand(counts, self.sphere_start[g])
-            b = second[k][row]
-            val = _box_gap(P[rows[k][row], sph], self.world_lo[b], self.world_hi[b]) - self.sphere_r[sph]
-            out[k] = np.minimum.reduceat(val, np.cumsum(counts) - counts)
-        if not np.all(st):
-            k = np.nonzero(~st)[0]
-            ga, gb = first[k], second[k]
-            nb = self.sphere_count[gb]
-            counts = self.sphere_count[ga] * nb
-            row, off = _expand(counts, np.zeros(len(k), int))
-            sa = self.sphere_start[ga][row] + off // nb[row]
-            sb = self.sphere_start[gb][row] + off % nb[row]
-            m = rows[k][row]
-            d = P[m, sa] - P[m, sb]
-            val = np.sqrt(np.einsum("ki,ki->k", d, d)) - self.sphere_r[sa] - self.sphere_r[sb]
-            out[k] = np.minimum.reduceat(val, np.cumsum(counts) - counts)
-        return out
-
-
-def _expand(counts: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For entries with ``counts[i]`` items each: the entry of every item and its index
-    ``starts[i] + 0..counts[i]-1``."""
-    row = np.repeat(np.arange(len(counts)), counts)
-    first = np.cumsum(counts) - counts
-    return row, starts[row] + np.arange(row.size) - first[row]
+    def candidates(self, H: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(rows, pairs)``: every (configuration, pair) whose lower bound is below ``margin``,
+        configurations in order, pairs ascending within each. The bounds are bounds of the
+        distance between separated shapes, not of a penetration depth: a pair closer than a
+        negative margin is any pair in contact."""
+        return np.nonzero(self.lower_bounds(H) < max(margin, 0.0) + 1e-9)
 
 
 def _box_gap(p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """Distance from points to axis-aligned boxes (0 inside), over the last axis."""
     gap = np.maximum(lo - p, 0.0) + np.maximum(p - hi, 0.0)
     return np.sqrt(np.einsum("...i,...i->...", gap, gap))
-
-
-FINE_MIN = 40  # level 2 of the broad phase runs for at least this many level-1 candidates
-COVER_CELL = 0.1  # m: smallest cell of a box cover (level 2 of the broad phase)
-COVER_MAX = 3  # cells (or capsule pieces) per axis at most
-COVER_RATIO = 1.0  # cell side: this fraction of the smallest side of the box
-CAPSULE_RATIO = 1.5  # capsule pieces of half-length about this many radii
-
-
-def _cover(shape, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Spheres (centres in the geometry frame, radii) whose union contains ``shape``.
-
-    A sphere is itself. A capsule or cylinder (axis z): ``n`` spheres along the axis, each
-    around a piece of it of half-length ``h``, radius ``√(h² + r²)`` (a capsule's two end
-    spheres ``h + r``, to hold its caps). Anything else: a grid over its local box, cells
-    of about half the box's smallest side (at least ``COVER_CELL``), each cell's sphere
-    through its corners.
-    """
-    if isinstance(shape, coal.Sphere):
-        return np.zeros((1, 3)), np.array([shape.radius])
-    if isinstance(shape, (coal.Capsule, coal.Cylinder)):
-        r, L = float(shape.radius), float(shape.halfLength)
-        n = int(np.clip(np.ceil(L / max(CAPSULE_RATIO * r, 1e-3)), 1, COVER_MAX))
-        h = L / n
-        z = -L + h * (2 * np.arange(n) + 1)
-        radius = np.full(n, np.hypot(h, r))
-        if isinstance(shape, coal.Capsule):
-            radius[[0, -1]] = h + r
-        return np.stack([np.zeros(n), np.zeros(n), z], axis=1), radius
-    ext = hi - lo
-    cell = max(COVER_CELL, COVER_RATIO * float(ext.min()))
-    n = np.clip(np.ceil(ext / cell - 1e-9), 1, COVER_MAX).astype(int)
-    step = ext / n
-    axes = [lo[i] + step[i] * (np.arange(n[i]) + 0.5) for i in range(3)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    return grid, np.full(len(grid), 0.5 * float(np.linalg.norm(step)))
 
 
 def _world_aabb(poses, lo, hi):
