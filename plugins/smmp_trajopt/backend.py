@@ -24,7 +24,8 @@ The problem handed to :func:`smmp.optim.sqp.solve_sqp` is
   the dense post-check below adds them only where they are needed.
 
 QPs are solved by PIQP by default (``qp_solver``; OSQP's ADMM needed ~1000 iterations on
-these LP-like l1 QPs, see ``sqp._PIQPQP``). The initial trajectory of an action with a
+these LP-like l1 QPs, see ``sqp._PIQPQP``); ``qpsolvers:NAME`` runs the same SQP through any
+solver qpsolvers offers (``sqp._QpsolversQP``). The initial trajectory of an action with a
 chain constraint is first projected onto the chain manifold (``project_initial``).
 
 After each SQP solve the waypoints are polished onto the chain manifold (and the final one
@@ -41,6 +42,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -56,6 +58,7 @@ from smmp.optim.sqp import (
     SQPSettings,
     acceleration_limit_rows,
     pin_waypoint,
+    qp_solver_problem,
     smoothness_cost,
     solve_sqp,
     stack_linear,
@@ -94,7 +97,7 @@ class TrajOptSettings:
     min_improve_frac: float = 1e-3  # stop when the predicted merit gain is below this fraction
     trust_region: float = 0.1
     penalty_initial: float = 10.0
-    qp_solver: str = "piqp"  # "piqp" (interior point, robust on these LP-like QPs) or "osqp"
+    qp_solver: str = "piqp"  # "piqp" (interior point, robust on these LP-like QPs), "osqp" or "qpsolvers:NAME"
     qp_eps: float = 1e-3
     qp_max_iter: int = 4000
     osqp_settings: dict = field(default_factory=dict)  # passed through to OSQP (not a component parameter)
@@ -102,6 +105,9 @@ class TrajOptSettings:
     def __post_init__(self):
         if self.waypoints < 3:
             raise ValueError("trajopt: waypoints must be >= 3")
+        why = qp_solver_problem(self.qp_solver)
+        if why:
+            raise ValueError(f"trajopt: qp_solver {why}")
 
 
 def _per_kind(akr, values, what: str) -> np.ndarray:
@@ -119,6 +125,17 @@ def _per_kind(akr, values, what: str) -> np.ndarray:
         out[i] = vals[0] if prismatic else vals[1]
     out[list(akr.arm_dofs)] = vals[2]
     return out
+
+
+@lru_cache(maxsize=64)
+def _fixed_parts(T: int, vel_w: tuple, acc_w: tuple, vmax: tuple, amax: tuple):
+    """The smoothness cost and the velocity/acceleration rows: the same for every problem of
+    one waypoint count and DoF weights (retries, refine passes, every action of a kind),
+    so built once (about 10 ms each time otherwise). Shared: never modified."""
+    n = len(vel_w)
+    P = smoothness_cost(T, n, np.array(vel_w), np.array(acc_w))
+    linear = stack_linear(velocity_limit_rows(T, n, np.array(vmax)), acceleration_limit_rows(T, n, np.array(amax)))
+    return P, linear
 
 
 @dataclass
@@ -154,8 +171,10 @@ class TrajOptProblem:
             samples = _Samples(np.arange(1, T), seg_t, seg_a)
         self.samples = samples
 
-        P = smoothness_cost(T, n, _per_kind(akr, s.velocity_weights, "velocity_weights"),
-                            _per_kind(akr, s.acceleration_weights, "acceleration_weights"))
+        P, linear = _fixed_parts(T, tuple(_per_kind(akr, s.velocity_weights, "velocity_weights")),
+                                 tuple(_per_kind(akr, s.acceleration_weights, "acceleration_weights")),
+                                 tuple(_per_kind(akr, s.max_step, "max_step")),
+                                 tuple(_per_kind(akr, s.max_acceleration, "max_acceleration")))
         lb, ub = waypoint_bounds(T, self.c.lower, self.c.upper)
         q0 = np.clip(np.asarray(problem.q_start, dtype=float), self.c.lower, self.c.upper)
         lb, ub = pin_waypoint(lb, ub, n, 0, q0)
@@ -187,9 +206,6 @@ class TrajOptProblem:
             if len(samples.seg_t):
                 groups.append(collision_between_group(self.slots, full, samples.seg_t, samples.seg_a,
                                                       weight=s.collision_weight))
-        vmax = _per_kind(akr, s.max_step, "max_step")
-        amax = _per_kind(akr, s.max_acceleration, "max_acceleration")
-        linear = stack_linear(velocity_limit_rows(T, n, vmax), acceleration_limit_rows(T, n, amax))
         self.lb, self.ub = lb, ub
         self.sqp = SQPProblem(P=P, lb=lb, ub=ub, linear=linear, groups=groups)
 
@@ -232,8 +248,9 @@ def polish(problem: MotionProblem, W: np.ndarray, iterations: int = 3) -> np.nda
         for _ in range(iterations):
             rs, Js = [], []
             if akr.chain_dim > 0:
-                rs.append(akr.chain_residual(q))
-                Js.append(akr.chain_jacobian(q))
+                rc, Jc = akr.chain_terms(q)
+                rs.append(rc)
+                Js.append(Jc)
             if last and pose_goal:
                 r, J = task_residual(akr, q, problem.goal)
                 rs.append(r)
