@@ -16,6 +16,7 @@ import numpy as np
 from smmp.errors import SmmpError
 from smmp.kinematics import se3
 from smmp.kinematics.akr import GraspedObject, build_robot_akr
+from smmp.kinematics.fk import forward_kinematics
 from smmp.binding import Action
 from smmp.motion import JointGoal, MotionProblem, PoseGoal, SceneContext, TaskGoal
 from smmp.world import Held, WorldState, footprint_obstacles, half_extents, object_link_poses, static_geometry
@@ -93,36 +94,98 @@ class ActionProblem:
     carried_base: tuple[float, float, float] | None = None  # base pose moved rigidly with the grasped link
 
 
+def tool_link(tool: str, link: str) -> str:
+    """The name of a held tool's ``link`` in the robot's tree while the robot holds it."""
+    return f"{tool}.{link}"
+
+
+def robot_holding(problem, world: WorldState):
+    """The robot with the tool in its gripper as part of its body: the tool's links (named
+    :func:`tool_link`) fixed to the end effector where the grasp left them, geometry and
+    all, so the tool collides like an arm link (and its tip can be an AKR's end link)."""
+    from dataclasses import replace
+
+    from smmp.kinematics.tree import Joint, KinematicTree, Link
+
+    robot, held = problem.robot, world.held
+    tool = problem.object(held.object)
+    tree = KinematicTree(robot.tree.name, robot.tree.root, dict(robot.tree.links), dict(robot.tree.joints))
+    poses = forward_kinematics(tool.tree, world.object_joints[held.object])
+    to_grasped = se3.inv(poses[held.link])
+    for name, link in tool.tree.links.items():
+        new = tool_link(held.object, name)
+        if new in tree.links:
+            raise SmmpError(f"{problem.scene_file}: objects.{held.object}: link '{new}' clashes with a robot link")
+        tree.add_link(Link(new, list(link.geometries)))
+        tree.add_joint(Joint(f"{new}_fixed", "fixed", robot.ee_link, new, held.attach @ to_grasped @ poses[name]))
+    return replace(robot, tree=tree)
+
+
+def _tool_reach(problem, world: WorldState) -> float:
+    """How far the held tool's tip is from the end effector (m)."""
+    held = world.held
+    tool = problem.object(held.object)
+    poses = forward_kinematics(tool.tree, world.object_joints[held.object])
+    return float(np.linalg.norm((held.attach @ se3.inv(poses[held.link]) @ poses[tool.tip])[:3, 3]))
+
+
 def build_action_problem(problem, world: WorldState, action: Action, settings: PlanningSettings) -> ActionProblem:
+    """The motion problem of ``action`` in ``world``. A tool in the gripper is part of the
+    robot (:func:`robot_holding`) in every action but its own ``place-akr``; a tool grasp
+    (``Grasp.tool``) attaches the tool's tip instead of the gripper."""
     robot = problem.robot
     obj = problem.object(action.object)
     seed_reach = SEED_REACH
     carried, resting = None, ()
     if action.verb == "pick-akr":
-        if world.held is not None:
-            raise SmmpError(f"{action}: the gripper already holds {world.held.object!r}")
         grasp = obj.grasps[action.param]
-        static = static_geometry(problem, world)
+        ee, body, carried_links = robot.ee_link, robot, []
+        if grasp.tool is None:
+            if world.held is not None:
+                raise SmmpError(f"{action}: the gripper already holds {world.held.object!r}")
+            touching = _ee_rigid_group(robot.tree, robot.ee_link)
+        else:
+            if world.held is None or world.held.object != grasp.tool:
+                raise SmmpError(f"{action}: grasp {grasp.name!r} is made with the tip of {grasp.tool!r}: "
+                                "the gripper must hold it first (pick-akr)")
+            if world.held_by_tip is not None:
+                raise SmmpError(f"{action}: the tip of {grasp.tool!r} already holds {world.held_by_tip.object!r}")
+            body = robot_holding(problem, world)
+            ee = tool_link(grasp.tool, problem.object(grasp.tool).tip)
+            touching = [ee]
+            carried_links = [tool_link(grasp.tool, n) for n in problem.object(grasp.tool).tree.links]
+            seed_reach = (SEED_REACH[0], SEED_REACH[1] + _tool_reach(problem, world))
+        # the object is an obstacle, except where the gripper (or the tool tip) touches it
+        static = static_geometry(problem, world, exclude=world.carried())
         statics_of_link = [n for n, _, _ in static if n.startswith(f"{action.object}/{grasp.link}/")]
-        disabled = [(g, s) for g in _ee_rigid_group(robot.tree, robot.ee_link) for s in statics_of_link]
-        akr = build_robot_akr(robot, static=static, disabled_pairs=disabled)
+        disabled = [(g, s) for g in touching for s in statics_of_link]
+        akr, q_start = _exempt_resting_contacts(body, None, static, disabled, world.robot, carried_links,
+                                        settings.contact_margin)
         T_goal = object_link_poses(problem, world, action.object)[grasp.link] @ grasp.pose
-        goal: TaskGoal = PoseGoal(robot.ee_link, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
+        goal: TaskGoal = PoseGoal(ee, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
         target_xy = T_goal[:2, 3]
-        q_start = akr.named_q(world.robot)
         fixed: dict[int, float] = {}
     else:
-        held = world.held
+        by_tip = world.held_by_tip is not None and world.held_by_tip.object == action.object
+        held = world.held_by_tip if by_tip else world.held
         if held is None or held.object != action.object:
             raise SmmpError(f"{action}: the gripper must hold {action.object!r} first (pick-akr)")
+        if not by_tip and world.held_by_tip is not None:
+            raise SmmpError(f"{action}: the tip of {action.object!r} still holds {world.held_by_tip.object!r}")
         g = obj.goals[action.param]
-        static = static_geometry(problem, world, exclude=(action.object,))
+        static = static_geometry(problem, world, exclude=world.carried())
+        body = robot_holding(problem, world) if by_tip else robot
         attachment = GraspedObject(
             tree=obj.tree, root_pose=world.object_poses[action.object], joint_values=world.object_joints[action.object],
             grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
-        akr = build_robot_akr(robot, obj=attachment, static=static)
-        q_start = akr.named_q({**world.robot, **world.object_joints[action.object]})
-        akr = _exempt_resting_contacts(akr, q_start, settings.contact_margin, robot, attachment, static)
+        carried_links = list(obj.tree.links)
+        if by_tip:
+            carried_links += [tool_link(world.held.object, n) for n in problem.object(world.held.object).tree.links]
+            seed_reach = (SEED_REACH[0], SEED_REACH[1] + _tool_reach(problem, world))
+        goal_contacts = _goal_contacts(obj, world, g, static, settings.contact_margin)
+        akr, q_start = _exempt_resting_contacts(body, attachment, static, goal_contacts,
+                                        {**world.robot, **world.object_joints[action.object]}, carried_links,
+                                        settings.contact_margin)
         names = akr.compiled.joint_names
         if g.kind == "joints":
             goal = JointGoal(tuple(g.joints), tuple(g.joints.values()), g.tolerance)
@@ -137,7 +200,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             # a tool's goal link is away from the hand: seed the base that much further out
             poses = object_link_poses(problem, world, action.object)
             extra = float(np.linalg.norm(poses[g.link][:2, 3] - poses[held.link][:2, 3]))
-            seed_reach = (SEED_REACH[0], SEED_REACH[1] + extra)
+            seed_reach = (seed_reach[0], seed_reach[1] + extra)
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
@@ -191,33 +254,68 @@ def support_pairs(compiled, object_links, support: str) -> tuple[int, ...]:
                  if (a in links and of_support(b)) or (b in links and of_support(a)))
 
 
-def _exempt_resting_contacts(akr, q_start, margin, robot, attachment, static):
-    """Rebuild without pairs of object links and obstacles already within ``margin`` at the
-    start (a door in its frame, a drawer in its cabinet): the allowed-collision rule."""
+def _exempt_resting_contacts(robot, attachment, static, disabled, values, carried_links, margin):
+    """The AKR and its start configuration (from joint ``values`` by name), rebuilt without
+    pairs of the carried links (object, held tool) and obstacles already within ``margin``
+    at the start — a door in its frame, a drawer in its cabinet, a stick on its stand: the
+    allowed-collision rule."""
     from smmp.kinematics.collision import pair_distances
 
+    disabled = list(disabled)
+    akr = build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=disabled)
+    q_start = akr.named_q(values)
+    if not carried_links:
+        return akr, q_start
     res = pair_distances(akr.compiled, q_start)
-    touching = akr.compiled.static_pair_mask(attachment.tree.links) & (np.asarray(res.distance) < margin)
+    touching = akr.compiled.static_pair_mask(carried_links) & (np.asarray(res.distance) < margin)
     exempt = [akr.compiled.pair_names[k] for k in np.flatnonzero(touching)]
     if not exempt:
-        return akr
-    return build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=exempt)
+        return akr, q_start
+    return build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=disabled + exempt), q_start
+
+
+def _goal_contacts(obj, world: WorldState, goal, static, margin: float) -> list[tuple[str, str]]:
+    """Pairs of the object's links and obstacles within ``margin`` at a joint goal, the
+    object alone at its goal joint values: a closed door or drawer rests in its frame as it
+    did at the start of an opening (the allowed-collision rule at the other end)."""
+    from smmp.kinematics.collision import pair_distances
+    from smmp.kinematics.compile import compile_tree
+
+    if goal.kind != "joints" or not static or not any(link.geometries for link in obj.tree.links.values()):
+        return []
+    c = compile_tree(obj.tree, world.object_poses[obj.name], static=static, self_collision=False)
+    values = {**world.object_joints[obj.name], **goal.joints}
+    res = pair_distances(c, np.array([values.get(n, 0.0) for n in c.joint_names], dtype=float))
+    return [c.pair_names[int(k)] for k, d in zip(res.pair_ids, res.distance) if d < margin]
 
 
 def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndarray) -> WorldState:
-    """The world at the end of ``ap``'s trajectory, ending at ``q_final``."""
+    """The world at the end of ``ap``'s trajectory, ending at ``q_final``: a pick attaches
+    the object to the gripper (or the held tool's tip), a place leaves it in its goal state
+    and detaches it, and an object still carried follows the hand."""
     akr = ap.problem.akr
     w = world.with_robot(_robot_values(akr, q_final))
     action = ap.action
+    T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
     if action.verb == "pick-akr":
         grasp = problem.object(action.object).grasps[action.param]
-        T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
         T_link = object_link_poses(problem, w, action.object)[grasp.link]
-        w.held = Held(action.object, action.param, grasp.link, se3.inv(T_ee) @ T_link)
+        held = Held(action.object, action.param, grasp.link, se3.inv(T_ee) @ T_link)
+        if grasp.tool is None:
+            w.held = held
+        else:
+            w.held_by_tip = held
     else:
         obj = problem.object(action.object)
         w.object_joints[action.object].update(akr.object_values(q_final))
         if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
             w.object_poses[action.object] = akr.compiled.link_pose(q_final, obj.tree.root)
-        w.held = None
+        if w.held_by_tip is not None and w.held_by_tip.object == action.object:
+            w.held_by_tip = None
+        else:
+            w.held = None
+    if w.held is not None and problem.object(w.held.object).root == "floating":
+        h = w.held  # carried along: its root where the hand has taken it
+        poses = forward_kinematics(problem.object(h.object).tree, w.object_joints[h.object])
+        w.object_poses[h.object] = T_ee @ h.attach @ se3.inv(poses[h.link]) @ poses[problem.object(h.object).tree.root]
     return w

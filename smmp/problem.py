@@ -103,11 +103,14 @@ class Obstacle:
 
 @dataclass
 class Grasp:
-    """Pose of the robot's end-effector link (``RobotModel.ee_link``) in ``link``'s frame."""
+    """Pose of the robot's end-effector link (``RobotModel.ee_link``) in ``link``'s frame;
+    for a tool grasp (``tool`` names a tool object), pose of that tool's ``tip`` link: the
+    held tool's tip attaches to ``link`` (a stick pushing a door)."""
 
     name: str
     link: str
     pose: np.ndarray
+    tool: str | None = None
 
 
 @dataclass
@@ -140,7 +143,8 @@ class SceneObject:
 
     ``root`` is the root constraint: ``fixed`` (held at ``pose``: the AKR chain constraint),
     ``planar`` (keeps z, roll, pitch: pushed along the floor) or ``floating`` (none).
-    ``joints`` holds the initial value of every moving joint.
+    ``joints`` holds the initial value of every moving joint. ``tip`` (tools only) is the
+    link other objects' tool grasps attach to.
     """
 
     name: str
@@ -153,6 +157,7 @@ class SceneObject:
     grasps: dict[str, Grasp] = field(default_factory=dict)
     goals: dict[str, Goal] = field(default_factory=dict)
     regions: dict[str, Region] = field(default_factory=dict)
+    tip: str | None = None
 
     def link_poses(self, q: Mapping[str, float] | None = None) -> dict[str, np.ndarray]:
         """World pose of every link, at the initial joint values overridden by ``q``."""
@@ -187,8 +192,8 @@ class Problem:
 # -- loading --------------------------------------------------------------------------------
 
 TOP_KEYS = ("name", "description", "robot", "arena", "start", "obstacles", "objects", "pddl", "actions")
-OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions")
-GRASP_KEYS = ("link", "xyz", "rpy")
+OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions", "tip")
+GRASP_KEYS = ("link", "xyz", "rpy", "tool")
 GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance", "support")
 REGION_KEYS = ("x", "y", "yaw", "goal")
 
@@ -314,6 +319,7 @@ class _Loader:
                 self.fail(f"objects.{n}", f"name '{n}' is already used by obstacles.{n}; names must be unique")
             objects[n] = self.scene_object(n, t, arena)
         self.check_supports(obstacles, objects)
+        self.check_tools(objects)
 
         if "pddl" in data:
             pddl = self.inside_folder(data["pddl"], "pddl", "PDDL problem file")
@@ -347,6 +353,19 @@ class _Loader:
                     known = ", ".join([*obstacles, *(o for o in objects if o != name)]) or "none"
                     self.fail(f"objects.{name}.goals.{goal.name}.support",
                               f"no obstacle or other object '{goal.support}' (known: {known})")
+
+    def check_tools(self, objects: dict) -> None:
+        """A grasp's ``tool`` names another object of kind ``tool`` that has a ``tip``."""
+        for name, obj in objects.items():
+            for grasp in obj.grasps.values():
+                if grasp.tool is None:
+                    continue
+                tool = objects.get(grasp.tool)
+                if tool is None or grasp.tool == name or tool.kind != "tool" or tool.tip is None:
+                    known = ", ".join(n for n, o in objects.items() if o.kind == "tool" and o.tip and n != name)
+                    self.fail(f"objects.{name}.grasps.{grasp.name}.tool",
+                              f"'{grasp.tool}' is not another object of kind 'tool' with a tip "
+                              f"(tools with a tip: {known or 'none'})")
 
     def region(self, v, fld: str, arena: Arena, goals) -> Region:
         t = self.table(v, fld, REGION_KEYS if goals is not None else REGION_KEYS[:3], required=("x", "y"))
@@ -416,13 +435,19 @@ class _Loader:
             gf = f"{fld}.grasps.{g}"
             self.table(gt, gf, GRASP_KEYS, required=("link", "xyz"))
             link = self.link(gt["link"], f"{gf}.link", tree, rel)
-            grasps[g] = Grasp(g, link, self.pose(gt, gf))
+            tool = self.string(gt["tool"], f"{gf}.tool") if "tool" in gt else None
+            grasps[g] = Grasp(g, link, self.pose(gt, gf), tool)
 
         goals = {g: self.goal(g, gt, f"{fld}.goals.{g}", tree, rel)
                  for g, gt in self.named_tables(t.get("goals", {}), f"{fld}.goals").items()}
         regions = {r: self.region(rt, f"{fld}.regions.{r}", arena, goals)
                    for r, rt in self.named_tables(t.get("regions", {}), f"{fld}.regions").items()}
-        return SceneObject(name, kind, urdf, tree, pose, root, joints, grasps, goals, regions)
+        tip = None
+        if "tip" in t:
+            if kind != "tool":
+                self.fail(f"{fld}.tip", f"only tools have a tip (this object is {kind!r})")
+            tip = self.link(t["tip"], f"{fld}.tip", tree, rel)
+        return SceneObject(name, kind, urdf, tree, pose, root, joints, grasps, goals, regions, tip)
 
     def link(self, v, fld: str, tree: KinematicTree, rel: str) -> str:
         link = self.string(v, fld)

@@ -27,14 +27,24 @@ class Held:
 
 @dataclass
 class WorldState:
+    """The world between two actions. ``held`` is the object in the gripper; when it is a
+    tool, ``held_by_tip`` is the object its tip is attached to (``attach``: that object's
+    link in the end-effector frame, as for ``held``). A held object's entry in
+    ``object_poses`` follows the hand (``smmp.actions.apply_action``)."""
+
     robot: dict[str, float]  # virtual base and arm joint values by name
     object_joints: dict[str, dict[str, float]]
     object_poses: dict[str, np.ndarray]  # world pose of each object's root link
     held: Held | None = None
+    held_by_tip: Held | None = None
 
     def copy(self) -> "WorldState":
         return WorldState(dict(self.robot), {k: dict(v) for k, v in self.object_joints.items()},
-                          {k: v.copy() for k, v in self.object_poses.items()}, self.held)
+                          {k: v.copy() for k, v in self.object_poses.items()}, self.held, self.held_by_tip)
+
+    def carried(self) -> tuple[str, ...]:
+        """Names of the objects attached to the robot (gripper, then tool tip)."""
+        return tuple(h.object for h in (self.held, self.held_by_tip) if h is not None)
 
     def with_robot(self, values: dict[str, float]) -> "WorldState":
         w = self.copy()

@@ -69,3 +69,25 @@ def min_self_distance(tree: KinematicTree, poses: dict[str, np.ndarray]) -> tupl
                 if d < best[0]:
                     best = (d, (a, ga.name, b, gb.name))
     return best
+
+
+def object_clearance(problem, name: str, joints: dict | None = None) -> tuple[float, str]:
+    """Smallest signed distance between object ``name`` (its initial joint values overridden
+    by ``joints``) and the scene's static obstacles, with the obstacle's name."""
+    obj = problem.object(name)
+    poses = obj.link_poses(joints)
+    best = (np.inf, "")
+    for link, geom, pose in world_geometries(obj.tree, poses):
+        for ob in problem.scene.obstacles.values():
+            d = distance(geom.shape, pose, ob.shape, ob.pose)
+            best = min(best, (d, ob.name))
+    return best
+
+
+def tcp_height_bound(robot) -> float:
+    """Highest the robot's tcp can be for any joint values: the first moving joint's
+    height plus the lengths of every link offset after it (triangle inequality)."""
+    path = robot.tree.path_from_root(robot.ee_link)
+    first = next(i for i, j in enumerate(path) if j.type != "fixed")
+    z0 = robot.base_height + sum(j.origin[2, 3] for j in path[: first + 1])
+    return float(z0 + sum(np.linalg.norm(j.origin[:3, 3]) for j in path[first + 1:]))

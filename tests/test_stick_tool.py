@@ -18,6 +18,7 @@ from smmp.orchestrator import sample_start
 from smmp.problem import load_problem
 from smmp.validate import colliding_pair
 from smmp.world import initial_world
+from tests.collision_util import tcp_height_bound
 
 SCENES = ("stick_tool_1", "stick_tool_2", "stick_tool_3")
 
@@ -84,13 +85,8 @@ def test_the_tip_goal_lies_just_outside_the_red_cube(problem):
 
 
 def test_the_arm_alone_cannot_reach_the_tip_goal(problem):
-    """Bound on the tcp height: the first arm joint's height plus the lengths of every
-    link offset after it (triangle inequality), for any joint values."""
-    robot = problem.robot
-    path = robot.tree.path_from_root(robot.ee_link)
-    first = next(i for i, j in enumerate(path) if j.type != "fixed")
-    z0 = robot.base_height + sum(j.origin[2, 3] for j in path[: first + 1])
-    bound = z0 + sum(np.linalg.norm(j.origin[:3, 3]) for j in path[first + 1:])
+    """Bound on the tcp height for any joint values (``tcp_height_bound``)."""
+    bound = tcp_height_bound(problem.robot)
     goal = problem.object("stick").goals["at_target"]
     assert goal.pose[2, 3] - goal.tolerance > bound + 0.05
 
