@@ -19,11 +19,15 @@ from smmp.kinematics.akr import GraspedObject, build_robot_akr
 from smmp.kinematics.fk import forward_kinematics
 from smmp.binding import Action
 from smmp.motion import JointGoal, MotionProblem, PoseGoal, SceneContext, TaskGoal
-from smmp.world import Held, WorldState, footprint_obstacles, half_extents, object_link_poses, static_geometry
+from smmp.world import Held, Release, WorldState, footprint_obstacles, half_extents, object_link_poses, static_geometry
 
 GRASP_TOLERANCE = 0.01  # m, end effector at the grasp pose
 GRASP_ANGLE_TOLERANCE = 0.05  # rad
-BASE_WEIGHTS = (2.0, 2.0, 0.5)  # key-configuration travel weights (docs/reference-setup.md)
+BASE_WEIGHTS = (2.0, 2.0, 0.5)  # key-configuration travel weights of x, y, yaw (docs/reference-setup.md)
+#: travel weights by virtual base joint: x, y, yaw as the reference; a floating base's
+#: height like x and y, its roll and pitch like yaw (ours)
+BASE_JOINT_WEIGHTS = {"base_x": BASE_WEIGHTS[0], "base_y": BASE_WEIGHTS[1], "base_yaw": BASE_WEIGHTS[2],
+                      "base_z": BASE_WEIGHTS[0], "base_roll": BASE_WEIGHTS[2], "base_pitch": BASE_WEIGHTS[2]}
 ARM_WEIGHTS = (5.0, 1.0, 1.0, 1.0, 1.0, 1.0)
 SEED_REACH = (0.3, 1.0)  # m: IK base seeds in this annulus around the target
 GRID_RESOLUTION = 0.15
@@ -51,9 +55,19 @@ def _ee_rigid_group(tree, ee_link: str) -> list[str]:
     return group
 
 
-def _base_top(robot) -> float:
-    tops = [g.origin[2, 3] + half_extents(g.shape)[2] for g in robot.tree.links[robot.tree.root].geometries]
-    return robot.base_height + (float(max(tops)) if tops else 0.0)
+def grid_band(robot) -> tuple[float, float]:
+    """(lowest top, highest bottom): an obstacle is in the base's way on the floor plan
+    when its top is above the first and its bottom below the second. A planar base meets
+    whatever reaches below its body's top. A floating base flies over an obstacle whose
+    top is below its body's bottom at the highest it may fly, and under one whose bottom is
+    above its body's top at the lowest (``base_z`` limits: the flight envelope)."""
+    ext = [(g.origin[2, 3] - h, g.origin[2, 3] + h) for g in robot.tree.links[robot.tree.root].geometries
+           for h in [float((np.abs(g.origin[:3, :3]) @ half_extents(g.shape))[2])]]
+    bottom, top = (min(e[0] for e in ext), max(e[1] for e in ext)) if ext else (0.0, 0.0)
+    if robot.base != "floating":
+        return -np.inf, robot.base_height + top
+    z_lo, z_hi = robot.base_limits.get("base_z", (0.0, 0.0))
+    return robot.base_height + z_hi + bottom, robot.base_height + z_lo + top
 
 
 def base_grid(problem, footprint: "BaseFootprint"):
@@ -71,7 +85,8 @@ def base_footprint(problem, static) -> "BaseFootprint":
     """The base's own box footprint among every obstacle footprint (2-D, exact at any yaw)."""
     from smmp.basegrid import BaseFootprint
 
-    return BaseFootprint(tuple(footprint_obstacles(static, _base_top(problem.robot))), tuple(problem.robot.footprint))
+    lowest_top, highest_bottom = grid_band(problem.robot)
+    return BaseFootprint(tuple(footprint_obstacles(static, highest_bottom, lowest_top)), tuple(problem.robot.footprint))
 
 
 def _robot_values(akr, q) -> dict[str, float]:
@@ -158,9 +173,9 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
         # the object is an obstacle, except where the gripper (or the tool tip) touches it
         static = static_geometry(problem, world, exclude=world.carried())
         statics_of_link = [n for n, _, _ in static if n.startswith(f"{action.object}/{grasp.link}/")]
-        disabled = [(g, s) for g in touching for s in statics_of_link]
+        disabled = [(g, s) for g in touching for s in statics_of_link] + _release_pairs(problem, world, body, static)
         akr, q_start = _exempt_resting_contacts(body, None, static, disabled, world.robot, carried_links,
-                                        settings.contact_margin)
+                                                settings.contact_margin)
         T_goal = object_link_poses(problem, world, action.object)[grasp.link] @ grasp.pose
         goal: TaskGoal = PoseGoal(ee, T_goal, GRASP_TOLERANCE, GRASP_ANGLE_TOLERANCE)
         target_xy = T_goal[:2, 3]
@@ -182,10 +197,11 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
         if by_tip:
             carried_links += [tool_link(world.held.object, n) for n in problem.object(world.held.object).tree.links]
             seed_reach = (SEED_REACH[0], SEED_REACH[1] + _tool_reach(problem, world))
-        goal_contacts = _goal_contacts(obj, world, g, static, settings.contact_margin)
-        akr, q_start = _exempt_resting_contacts(body, attachment, static, goal_contacts,
-                                        {**world.robot, **world.object_joints[action.object]}, carried_links,
-                                        settings.contact_margin)
+        disabled = _goal_contacts(obj, world, g, static, settings.contact_margin) + _release_pairs(
+            problem, world, body, static)
+        akr, q_start = _exempt_resting_contacts(body, attachment, static, disabled,
+                                                {**world.robot, **world.object_joints[action.object]},
+                                                carried_links, settings.contact_margin)
         names = akr.compiled.joint_names
         if g.kind == "joints":
             goal = JointGoal(tuple(g.joints), tuple(g.joints.values()), g.tolerance)
@@ -194,7 +210,9 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             carried = _carried_base(problem, world, action.object, held.link, g.joints)
         else:
             goal = PoseGoal(g.link, g.pose, g.tolerance, g.angle_tolerance, g.position_only)
-            resting = support_pairs(akr.compiled, attachment.tree.links, g.support) if g.support else ()
+            if g.support:
+                near = _support_near_goal(obj, world, g, static, settings.safety_distance)
+                resting = support_pairs(akr.compiled, attachment.tree.links, g.support, near)
             fixed = {}
             target_xy = g.pose[:2, 3]
             # a tool's goal link is away from the hand: seed the base that much further out
@@ -202,7 +220,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             extra = float(np.linalg.norm(poses[g.link][:2, 3] - poses[held.link][:2, 3]))
             seed_reach = (seed_reach[0], seed_reach[1] + extra)
     weights = np.zeros(akr.compiled.nq)
-    weights[list(akr.base_dofs[:3])] = BASE_WEIGHTS[: len(akr.base_dofs[:3])]
+    weights[list(akr.base_dofs)] = [BASE_JOINT_WEIGHTS[n] for n in akr.base_joint_names]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
     footprint = base_footprint(problem, static)
     scene = SceneContext(grid=base_grid(problem, footprint), footprint=footprint, base_region=base_region(obj, action))
@@ -242,13 +260,14 @@ def _grasped_at(problem, world, name, link, joints) -> np.ndarray:
     return object_link_poses(problem, w, name)[link][:2, 3]
 
 
-def support_pairs(compiled, object_links, support: str) -> tuple[int, ...]:
+def support_pairs(compiled, object_links, support: str, near=None) -> tuple[int, ...]:
     """Pairs of the placed object's links and the geometry of its ``support`` (an obstacle,
-    or an object whose geometries are named ``support/link/index``): resting contact."""
+    or an object whose geometries are named ``support/link/index``): resting contact. With
+    ``near`` (static names), only the support's geometries among them."""
     links = set(object_links)
 
     def of_support(name: str) -> bool:
-        return name == support or name.startswith(f"{support}/")
+        return (name == support or name.startswith(f"{support}/")) and (near is None or name in near)
 
     return tuple(k for k, (a, b) in enumerate(compiled.pair_names)
                  if (a in links and of_support(b)) or (b in links and of_support(a)))
@@ -289,6 +308,38 @@ def _goal_contacts(obj, world: WorldState, goal, static, margin: float) -> list[
     return [c.pair_names[int(k)] for k, d in zip(res.pair_ids, res.distance) if d < margin]
 
 
+def _support_near_goal(obj, world: WorldState, goal, static, distance: float) -> set[str]:
+    """The support's geometries within ``distance`` of the object placed at its pose goal
+    (a position goal keeps the link's current orientation): what it rests on — the
+    drawer's floor, not the drawer's walls."""
+    from smmp.kinematics.compile import shape_distance
+
+    mine = [s for s in static if s[0] == goal.support or s[0].startswith(f"{goal.support}/")]
+    local = forward_kinematics(obj.tree, world.object_joints[obj.name])
+    T_link = goal.pose.copy()
+    if goal.position_only:  # where the link points now (world pose = root pose @ local)
+        T_link[:3, :3] = (world.object_poses[obj.name] @ local[goal.link])[:3, :3]
+    root = T_link @ se3.inv(local[goal.link])
+    placed = [(g.shape, root @ local[name] @ g.origin) for name, link in obj.tree.links.items()
+              for g in link.geometries]
+    return {n for n, shape, pose in mine if any(shape_distance(a, T, shape, pose) < distance for a, T in placed)}
+
+
+def _release_pairs(problem, world: WorldState, body, static) -> list[tuple[str, str]]:
+    """The hand (or the held tool's tip) against the link the last place let go of: the
+    next motion starts at it, as a pick ends at its grasp (the allowed-collision rule of
+    the retreat)."""
+    r = world.released
+    if r is None:
+        return []
+    if r.tool is None:
+        hand = _ee_rigid_group(problem.robot.tree, problem.robot.ee_link)
+    else:
+        hand = [tool_link(r.tool, problem.object(r.tool).tip)]
+    statics = [n for n, _, _ in static if n.startswith(f"{r.object}/{r.link}/")]
+    return [(h, s) for h in hand if h in body.tree.links for s in statics]
+
+
 def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndarray) -> WorldState:
     """The world at the end of ``ap``'s trajectory, ending at ``q_final``: a pick attaches
     the object to the gripper (or the held tool's tip), a place leaves it in its goal state
@@ -297,6 +348,7 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
     w = world.with_robot(_robot_values(akr, q_final))
     action = ap.action
     T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
+    w.released = None
     if action.verb == "pick-akr":
         grasp = problem.object(action.object).grasps[action.param]
         T_link = object_link_poses(problem, w, action.object)[grasp.link]
@@ -311,8 +363,10 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
         if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
             w.object_poses[action.object] = akr.compiled.link_pose(q_final, obj.tree.root)
         if w.held_by_tip is not None and w.held_by_tip.object == action.object:
+            w.released = Release(action.object, w.held_by_tip.link, w.held.object)
             w.held_by_tip = None
         else:
+            w.released = Release(action.object, w.held.link)
             w.held = None
     if w.held is not None and problem.object(w.held.object).root == "floating":
         h = w.held  # carried along: its root where the hand has taken it

@@ -122,7 +122,8 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 near: tuple[float, float, float] | None = None,
                 near_spread: tuple[float, float] = (0.3, 0.6),
                 arm_uniform: float = 0.5) -> Callable[[np.random.Generator], np.ndarray]:
-    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere, or
+    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
+    floating base at any height within its limits, level), or
     (half of the seeds, when ``near`` is given) normally spread around the base pose
     ``near``; in either case a pose ``free_pose`` accepts, when given (up to ``tries``
     draws). The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
@@ -132,7 +133,7 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     ``fixed`` joints (index -> value) set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
     bx, by = akr.base_dofs[0], akr.base_dofs[1]
-    byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
+    byaw, bz = akr.base_dof("base_yaw"), akr.base_dof("base_z")
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
 
@@ -153,6 +154,8 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
         q[bx], q[by] = xy
         if byaw is not None:
             q[byaw] = yaw
+        if bz is not None:  # a floating base: any height of its flight envelope
+            q[bz] = rng.uniform(lo[bz], hi[bz])
         if arm_spread is None or rng.random() < arm_uniform:
             q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
         else:

@@ -151,10 +151,10 @@ ALIKE_YAW_RAD = 0.5  # ... and this alike in heading count as the same choice
 
 
 def _alike(q: np.ndarray, ref: np.ndarray, akr) -> bool:
-    b = akr.base_dofs
+    b, yaw = akr.base_dofs, akr.base_dof("base_yaw")
     close = np.linalg.norm(q[b[:2]] - ref[b[:2]]) < ALIKE_BASE_M
-    if len(b) > 2:
-        d = (q[b[2]] - ref[b[2]] + np.pi) % (2 * np.pi) - np.pi
+    if yaw is not None:
+        d = (q[yaw] - ref[yaw] + np.pi) % (2 * np.pi) - np.pi
         close = close and abs(d) < ALIKE_YAW_RAD
     return bool(close)
 

@@ -191,7 +191,7 @@ class Problem:
 
 # -- loading --------------------------------------------------------------------------------
 
-TOP_KEYS = ("name", "description", "robot", "arena", "start", "obstacles", "objects", "pddl", "actions")
+TOP_KEYS = ("name", "description", "robot", "base", "arena", "start", "obstacles", "objects", "pddl", "actions")
 OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions", "tip")
 GRASP_KEYS = ("link", "xyz", "rpy", "tool")
 GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance", "support")
@@ -306,6 +306,8 @@ class _Loader:
             name = safe_name(self.folder.resolve().name, f"{self.file}: name (none given: the folder's name)")
         desc = self.string(data["description"], "description") if "description" in data else ""
         robot = robot_by_name(self.string(data["robot"], "robot"), where=f"{self.file}: robot")
+        if "base" in data:
+            robot = self.base_envelope(data["base"], robot)
 
         a = self.table(data["arena"], "arena", ("x", "y"), required=("x", "y"))
         arena = Arena(self.interval(a["x"], "arena.x", strict=True), self.interval(a["y"], "arena.y", strict=True))
@@ -329,6 +331,24 @@ class _Loader:
         return Problem(name=name, folder=self.folder, scene_file=self.file, robot=robot,
                        scene=Scene(arena, obstacles, objects), start=start, pddl=pddl,
                        actions=actions, description=desc)
+
+    def base_envelope(self, v, robot: RobotModel) -> RobotModel:
+        """``[base] z = [min, max]``: the world heights a floating base's frame stays between
+        (the flight envelope), which become the robot's ``base_z`` limits."""
+        from dataclasses import replace
+
+        t = self.table(v, "base", ("z",), required=("z",))
+        if robot.base != "floating":
+            self.fail("base.z", f"robot {robot.name!r} has a {robot.base} base: only a floating base has a "
+                                "height to keep within limits")
+        lo, hi = self.interval(t["z"], "base.z", strict=True)
+        if max(abs(lo), abs(hi)) > MAX_COORDINATE_M:
+            self.fail("base.z", f"[{lo:g}, {hi:g}] is out of range: |value| at most {MAX_COORDINATE_M:g} m (docs/limits.md)")
+        if not lo <= robot.base_height <= hi:
+            self.fail("base.z", f"[{lo:g}, {hi:g}] leaves out {robot.base_height:g} m, the height the robot starts at "
+                                f"(robot {robot.name!r}: base frame at base_height)")
+        limits = {**robot.base_limits, "base_z": (lo - robot.base_height, hi - robot.base_height)}
+        return replace(robot, base_limits=limits)
 
     def arena_size(self, arena: Arena) -> None:
         """At most MAX_ARENA_SIDE_M a side and MAX_GRID_CELLS cells of the base grid."""

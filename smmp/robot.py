@@ -263,7 +263,9 @@ def aerial_manipulator() -> RobotModel:
         _box((0.16, 0.12, 0.05), (0.0, 0.0, -0.055), "electronics"),
     ]))
     tree.add_link(Link("arm_link_1", [_capsule_between((0.02, 0, 0), (0.15, 0, 0), 0.02, "upper")]))
-    tree.add_link(Link("arm_link_2", [_capsule_between((0.02, 0, 0), (0.12, 0, 0), 0.018, "fore")]))
+    # the forearm capsule stops 17 mm short of the palm, which the wrist roll turns about
+    # the forearm's own axis (up to 0.12 it overlapped the palm at every joint value)
+    tree.add_link(Link("arm_link_2", [_capsule_between((0.02, 0, 0), (0.10, 0, 0), 0.018, "fore")]))
     tree.add_link(Link("arm_link_3", [_capsule_between((0.0, 0, 0), (0.02, 0, 0), 0.018, "wrist")]))
     # pitch joints rotate about +y; positive pitch turns the arm down (right-hand rule about y
     # turns +x towards -z), so the arm hangs below the body for positive values
@@ -296,6 +298,10 @@ def aerial_manipulator() -> RobotModel:
         base_limits={"base_x": (-10.0, 10.0), "base_y": (-10.0, 10.0), "base_z": (-0.8, 1.5),
                      "base_roll": (-math.pi / 4, math.pi / 4), "base_pitch": (-math.pi / 4, math.pi / 4),
                      "base_yaw": (-math.pi, math.pi)},
+        # the wrist roll turns the gripper about the forearm's own axis: their distance (17 mm)
+        # is the same for every joint value (tests/test_robot.py), so checking it only
+        # fights the safety distance
+        self_collision_exempt=(("arm_link_2", "gripper_link"),),
         description="floating 0.5 m body (boxes) with a 3-DoF arm (capsules) and a small gripper",
     )
 

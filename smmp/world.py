@@ -25,22 +25,35 @@ class Held:
     attach: np.ndarray
 
 
+@dataclass(frozen=True)
+class Release:
+    """What the last ``place-akr`` let go of: ``link`` of ``object``, by the gripper or by
+    the tip of ``tool``. The next action starts with the hand (or the tip) at it."""
+
+    object: str
+    link: str
+    tool: str | None = None
+
+
 @dataclass
 class WorldState:
     """The world between two actions. ``held`` is the object in the gripper; when it is a
     tool, ``held_by_tip`` is the object its tip is attached to (``attach``: that object's
     link in the end-effector frame, as for ``held``). A held object's entry in
-    ``object_poses`` follows the hand (``smmp.actions.apply_action``)."""
+    ``object_poses`` follows the hand (``smmp.actions.apply_action``); ``released`` is
+    what the last action let go of, if it was a place."""
 
     robot: dict[str, float]  # virtual base and arm joint values by name
     object_joints: dict[str, dict[str, float]]
     object_poses: dict[str, np.ndarray]  # world pose of each object's root link
     held: Held | None = None
     held_by_tip: Held | None = None
+    released: Release | None = None
 
     def copy(self) -> "WorldState":
         return WorldState(dict(self.robot), {k: dict(v) for k, v in self.object_joints.items()},
-                          {k: v.copy() for k, v in self.object_poses.items()}, self.held, self.held_by_tip)
+                          {k: v.copy() for k, v in self.object_poses.items()}, self.held, self.held_by_tip,
+                          self.released)
 
     def carried(self) -> tuple[str, ...]:
         """Names of the objects attached to the robot (gripper, then tool tip)."""
@@ -99,8 +112,9 @@ def static_geometry(problem, world: WorldState, exclude: tuple[str, ...] = ()) -
     return out
 
 
-def footprint_obstacles(static: list[tuple], max_height: float):
-    """2-D footprints (for the base occupancy grid) of shapes reaching below ``max_height``."""
+def footprint_obstacles(static: list[tuple], max_height: float, min_height: float = -np.inf):
+    """2-D footprints (for the base occupancy grid) of shapes reaching below ``max_height``
+    and above ``min_height`` (the heights at which they stand in the base's way)."""
     from smmp.basegrid import Box2D, Disc2D
 
     out = []
@@ -109,7 +123,7 @@ def footprint_obstacles(static: list[tuple], max_height: float):
         half = half_extents(shape)
         # world-axis half extents of the rotated box bounding the shape
         aabb = np.abs(R) @ half
-        if p[2] - aabb[2] > max_height:
+        if p[2] - aabb[2] > max_height or p[2] + aabb[2] < min_height:
             continue
         if isinstance(shape, Box) and abs(R[2, 2]) > 1.0 - 1e-9:
             yaw = float(np.arctan2(R[1, 0], R[0, 0]))

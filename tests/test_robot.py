@@ -150,14 +150,15 @@ def test_robot_by_name_builds_fresh_models_and_lists_the_allowed_names():
     assert msg == "x.toml: robot: unknown robot 'pr2'; allowed: mobile_ur5e, aerial_manipulator"
 
 
-def test_self_collision_exempt_pairs_never_collide():
+@pytest.mark.parametrize("make", [mobile_ur5e, aerial_manipulator])
+def test_self_collision_exempt_pairs_never_collide(make):
     """The exempt pairs are kept apart by the kinematics: positive distance everywhere."""
     import numpy as np
 
     from smmp.kinematics.akr import build_akr
     from smmp.kinematics.collision import pair_distances
 
-    robot = mobile_ur5e()
+    robot = make()
     akr = build_akr(robot.tree, robot.ee_link)  # every pair checked
     c = akr.compiled
     exempt = {frozenset(p) for p in robot.self_collision_exempt}

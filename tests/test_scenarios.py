@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pytest
 
-from smmp import find_problem
+from smmp import Planner, find_problem
 from smmp.problem import load_problem
 from tests.collision_util import object_clearance, tcp_height_bound
 
@@ -67,3 +67,84 @@ def test_stick_closet_plans_from_its_pddl(planned):
     result = planned_ok(planned, "stick_closet")
     assert result["actions"] == ["pick-akr(pole, handle)", "pick-akr(upper_door, push)",
                                  "place-akr(upper_door, closed)", "place-akr(pole, on_table)"]
+
+
+# -- aerial_drawer --------------------------------------------------------------------------
+
+def test_aerial_drawer_flight_envelope_is_the_floating_base_height_limit():
+    p = load("aerial_drawer")
+    robot = p.robot
+    assert robot.base == "floating"
+    lo, hi = robot.base_limits["base_z"]
+    assert (robot.base_height + lo, robot.base_height + hi) == pytest.approx((0.6, 2.0))
+    ceiling = p.scene.obstacles["ceiling"]
+    assert ceiling.pose[2, 3] - ceiling.shape.size[2] / 2 >= robot.base_height + hi + 0.4  # the body stays clear of it
+    body = robot.tree.links[robot.base_link].geometries
+    bottom = min(g.origin[2, 3] - g.shape.size[2] / 2 for g in body)
+    assert robot.base_height + lo + bottom > 0.5  # the body never comes near the floor
+
+
+def test_aerial_drawer_grid_lets_the_drone_fly_over_furniture_but_not_through_walls():
+    from smmp.actions import base_footprint, grid_band
+    from smmp.world import initial_world, static_geometry
+
+    p = load("aerial_drawer")
+    lowest_top, highest_bottom = grid_band(p.robot)
+    assert lowest_top == pytest.approx(2.0 - 0.08) and highest_bottom == pytest.approx(0.6 + 0.03)
+    world = initial_world(p, (-1.2, -1.0, 0.0))
+    footprint = base_footprint(p, static_geometry(p, world))
+    centres = [tuple(np.round(o.center, 3)) for o in footprint.obstacles]
+    walls = [tuple(np.round(p.scene.obstacles[n].pose[:2, 3], 3)) for n in p.scene.obstacles if n.startswith("wall")]
+    assert sorted(centres) == sorted(walls)  # floor, ceiling, side table, nightstand: flown over
+
+
+def test_a_floating_base_is_seeded_at_every_height_and_heading_of_its_limits():
+    from smmp.actions import PlanningSettings, build_action_problem
+    from smmp.ik import base_seeder
+    from smmp.world import initial_world
+
+    p = load("aerial_drawer")
+    action = Planner(p).task_plan().actions[0]
+    ap = build_action_problem(p, initial_world(p, (-1.2, -1.0, 0.0)), action, PlanningSettings())
+    akr = ap.problem.akr
+    seed = base_seeder(akr, ap.problem.q_start, ap.target_xy, ap.seed_reach)
+    Q = np.array([seed(np.random.default_rng(k)) for k in range(200)])
+    z, yaw = Q[:, akr.base_dof("base_z")], Q[:, akr.base_dof("base_yaw")]
+    lo, hi = akr.compiled.lower[akr.base_dof("base_z")], akr.compiled.upper[akr.base_dof("base_z")]
+    assert z.min() >= lo and z.max() <= hi and z.max() - z.min() > 0.8 * (hi - lo)
+    assert yaw.max() - yaw.min() > 5.0
+    assert np.all(Q[:, akr.base_dof("base_roll")] == 0.0) and np.all(Q[:, akr.base_dof("base_pitch")] == 0.0)
+
+
+def test_aerial_drawer_plans_from_its_pddl_with_the_floating_base_inside_its_envelope(planned):
+    from smmp.motion import Failure, Trajectory
+    from smmp.replay import replay
+    from smmp.validate import validate
+
+    result = planned_ok(planned, "aerial_drawer")
+    assert result["actions"] == ["pick-akr(nightstand, handle)", "place-akr(nightstand, opened)",
+                                 "pick-akr(box, top)", "place-akr(box, in_drawer)"]
+    p = load("aerial_drawer")
+    steps = replay(p, result)
+    for step in steps:
+        akr = step.problem.akr
+        assert akr.base_type == "floating" and len(akr.base_dofs) == 6
+        z = step.trajectory.waypoints[:, akr.base_dof("base_z")] + p.robot.base_height
+        assert z.min() >= 0.6 - 1e-6 and z.max() <= 2.0 + 1e-6
+        assert any("floor" in pair for pair in akr.compiled.pair_names)  # the hanging arm is checked against it
+    # the gripper leaves the handle it has just let go of: the pair is exempt in the next
+    # action only (the drawer's other parts are not)
+    pick_box = steps[2].problem.akr.compiled.pair_names
+    assert ("gripper_link", "nightstand/handle/0") not in pick_box
+    assert ("gripper_link", "nightstand/drawer/0") in pick_box
+    assert ("gripper_link", "nightstand/handle/0") in steps[3].problem.akr.compiled.pair_names  # and no longer
+    # the box rests on the drawer's floor only: its walls and front keep the safety distance
+    place_box = steps[3].problem
+    resting = {place_box.akr.compiled.pair_names[k][1] for k in place_box.resting_pairs}
+    assert resting == {"nightstand/drawer/1"}  # the floor (URDF order: front, floor, walls, posts)
+    # leaving the envelope is a limit violation
+    step = steps[2]
+    W = step.trajectory.waypoints.copy()
+    W[len(W) // 2, step.problem.akr.base_dof("base_z")] = 2.05 - p.robot.base_height
+    check = validate(step.problem, Trajectory(step.trajectory.joint_names, W))
+    assert check.failure is Failure.LIMITS and "base_z" in check.reason

@@ -111,6 +111,11 @@ class AKR:
     def nq(self) -> int:
         return self.compiled.nq
 
+    def base_dof(self, name: str) -> int | None:
+        """Index into q of the virtual base joint ``name`` (``base_yaw``, ``base_z``, ...),
+        or None when this base has no such joint."""
+        return int(self.base_dofs[self.base_joint_names.index(name)]) if name in self.base_joint_names else None
+
     @property
     def joint_names(self) -> list[str]:
         return self.compiled.joint_names

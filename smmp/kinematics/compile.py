@@ -252,6 +252,16 @@ def _coal_shape(shape: Shape):
     raise TypeError(f"unsupported shape {shape!r}")
 
 
+def shape_distance(shape_a: Shape, pose_a: np.ndarray, shape_b: Shape, pose_b: np.ndarray) -> float:
+    """Signed distance between two shapes at world poses (negative: penetration), as the
+    compiled models measure it (meshes by their convex hulls)."""
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    ta = coal.Transform3s(np.asarray(pose_a[:3, :3], dtype=float), np.asarray(pose_a[:3, 3], dtype=float))
+    tb = coal.Transform3s(np.asarray(pose_b[:3, :3], dtype=float), np.asarray(pose_b[:3, 3], dtype=float))
+    coal.distance(_coal_shape(shape_a), ta, _coal_shape(shape_b), tb, req, res)
+    return float(res.min_distance)
+
+
 @lru_cache(maxsize=256)
 def _convex_hull(path: str, scale: tuple[float, float, float]):
     """Convex hull of a mesh file, loaded once per (file, scale)."""
