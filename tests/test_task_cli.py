@@ -25,11 +25,12 @@ def _smmp() -> list[str]:
     return [str(exe)] if exe.exists() else [shutil.which("smmp") or "smmp"]
 
 
-def test_the_installed_command_solves_the_authors_realworld_problem(tmp_path):
+@pytest.mark.parametrize("task", ["smmp-realworld", "smmp-simulation"])  # serve-tissue, serve-and-clean
+def test_the_installed_command_solves_the_authors_household_problems(tmp_path, task):
     if not AUTHORS_PDDL.is_dir():
         pytest.skip("authors' PDDL files not available")
-    proc = subprocess.run(_smmp() + ["task", str(AUTHORS_PDDL / "smmp-realworld/domain.pddl"),
-                                     str(AUTHORS_PDDL / "smmp-realworld/problem.pddl"), "--json"],
+    proc = subprocess.run(_smmp() + ["task", str(AUTHORS_PDDL / task / "domain.pddl"),
+                                     str(AUTHORS_PDDL / task / "problem.pddl"), "--json"],
                           capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)

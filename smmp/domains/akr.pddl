@@ -19,7 +19,10 @@
 ; (rigid objects that, once held, extend the AKR so that other rigid objects become
 ; reachable with the tool's tip, e.g. a broom pushing trash from under a bed).
 ; States and placements are both of type state; a placement additionally holds at most one
-; object (declare it with (placement ?s)).
+; object (declare it with (placement ?s)). An object held by a tool's tip goes only where the
+; tip reaches (a broom pushes trash along the floor; it does not lift it into a bin). Two
+; articulated objects can be in each other's way: (in-the-way ?c ?t ?o) says ?o cannot be
+; opened while ?c is in state ?t (a fridge door and a room door whose swings overlap).
 (define (domain akr)
   (:requirements :strips :typing :negative-preconditions :disjunctive-preconditions
                  :conditional-effects :universal-preconditions)
@@ -46,7 +49,9 @@
     (reachable ?s - state)                  ; the gripper can reach ?s
     (tip-reachable ?s - state)              ; only a held tool's tip reaches ?s
     (inside ?s - state ?c - item)           ; ?s is inside container ?c ...
-    (opening ?s - state))                   ; ... and becomes reachable when ?c is put in ?s
+    (opening ?s - state)                    ; ... and becomes reachable when ?c is put in ?s
+    (in-the-way ?c - item ?t - state ?o - item))  ; while ?c is in ?t, ?o cannot be put in an
+                                            ; opening state (two doors whose swings overlap)
 
   (:action goto-akr
     :parameters (?r - akr ?from ?to - config)
@@ -76,8 +81,11 @@
       (holding ?r ?o)
       (allowed ?o ?s)
       (not (occupied ?s))
-      (or (reachable ?s) (and (held-by-tip ?o) (tip-reachable ?s)))
-      (or (not (held-tool ?o)) (tool-ready ?r)))      ; put a tool down only with a free tip
+      (or (and (not (held-by-tip ?o)) (reachable ?s))  ; the tip puts down only where it reaches
+          (and (held-by-tip ?o) (tip-reachable ?s)))
+      (or (not (held-tool ?o)) (tool-ready ?r))       ; put a tool down only with a free tip
+      (forall (?c - item ?t - state)
+        (or (not (opening ?s)) (not (in-state ?c ?t)) (not (in-the-way ?c ?t ?o)))))
     :effect (and
       (in-state ?o ?s)
       (not (holding ?r ?o))
