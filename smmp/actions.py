@@ -192,7 +192,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
         body = robot_holding(problem, world) if by_tip else robot
         attachment = GraspedObject(
             tree=obj.tree, root_pose=world.object_poses[action.object], joint_values=world.object_joints[action.object],
-            grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
+            grasped_link=held.link, attachment=held.attach, root_constraint=obj.root_held_by(held.grasp))
         carried_links = list(obj.tree.links)
         if by_tip:
             carried_links += [tool_link(world.held.object, n) for n in problem.object(world.held.object).tree.links]
@@ -360,7 +360,7 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
     else:
         obj = problem.object(action.object)
         w.object_joints[action.object].update(akr.object_values(q_final))
-        if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
+        if akr.constraint != "fixed":  # a fixed root stays exactly where it is (no chain drift)
             w.object_poses[action.object] = akr.compiled.link_pose(q_final, obj.tree.root)
         if w.held_by_tip is not None and w.held_by_tip.object == action.object:
             w.released = Release(action.object, w.held_by_tip.link, w.held.object)
@@ -368,7 +368,7 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
         else:
             w.released = Release(action.object, w.held.link)
             w.held = None
-    if w.held is not None and problem.object(w.held.object).root == "floating":
+    if w.held is not None and problem.object(w.held.object).root_held_by(w.held.grasp) == "floating":
         h = w.held  # carried along: its root where the hand has taken it
         poses = forward_kinematics(problem.object(h.object).tree, w.object_joints[h.object])
         w.object_poses[h.object] = T_ee @ h.attach @ se3.inv(poses[h.link]) @ poses[problem.object(h.object).tree.root]

@@ -22,6 +22,7 @@ Conventions
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 from dataclasses import dataclass, field
@@ -153,19 +154,28 @@ def blocked_predicate(
         half = np.asarray(footprint.half_extents, float)
         fyaw = float(footprint.yaw)
 
+        reach = circumradius(half) + inflation  # beyond this plus an obstacle's own radius: no contact
+        spans = [(np.asarray(o.center, float), o.radius if isinstance(o, Disc2D) else circumradius(o.half_extents))
+                 for o in obstacles]
+
         def is_blocked(xy: np.ndarray) -> np.ndarray:
             xy = np.asarray(xy, float).reshape(-1, 2)
             centers = xy + off
             out = np.zeros(len(xy), bool)
-            for o in obstacles:
+            for o, (oc, radius) in zip(obstacles, spans):
+                # broad phase: only the footprints within reach of the obstacle's bounding disc
+                near = np.flatnonzero(np.sum((centers - oc) ** 2, axis=1) <= (reach + radius) ** 2)
+                if len(near) == 0:
+                    continue
+                c = centers[near]
                 if isinstance(o, Disc2D):
                     box = Box2D(tuple(np.zeros(2)), tuple(half), fyaw)
-                    d = _point_box_distance(np.asarray(o.center, float)[None] - centers, box)
-                    out |= d < o.radius + inflation
+                    hit = _point_box_distance(oc[None] - c, box) < o.radius + inflation
                 elif inflation > 0:
-                    out |= _box_box_distance(centers, half, fyaw, o) < inflation
+                    hit = _box_box_distance(c, half, fyaw, o) < inflation
                 else:
-                    out |= _boxes_overlap(centers, half, fyaw, o)
+                    hit = _boxes_overlap(c, half, fyaw, o)
+                out[near] |= hit
             return out
 
         return is_blocked
@@ -557,7 +567,49 @@ class BaseFootprint:
         return blocked_predicate(self.obstacles, footprint=box, inflation=clearance)(np.asarray(xy, float))
 
     def free(self, x: float, y: float, yaw: float, clearance: float = 0.0) -> bool:
-        return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+        if clearance > 0:
+            return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+        return not self._overlaps_any(float(x), float(y), float(yaw))
+
+    @functools.cached_property
+    def _arrays(self):
+        """The obstacles as arrays: box centres, half extents, axes; disc centres, radii."""
+        boxes = [o for o in self.obstacles if isinstance(o, Box2D)]
+        discs = [o for o in self.obstacles if isinstance(o, Disc2D)]
+        yaw = np.array([b.yaw for b in boxes], float)
+        axes = np.stack([np.stack([np.cos(yaw), np.sin(yaw)], 1), np.stack([-np.sin(yaw), np.cos(yaw)], 1)], 1)
+        return (np.array([b.center for b in boxes], float).reshape(-1, 2),
+                np.array([b.half_extents for b in boxes], float).reshape(-1, 2), axes.reshape(-1, 2, 2),
+                np.array([d.center for d in discs], float).reshape(-1, 2), np.array([d.radius for d in discs], float))
+
+    def _overlaps_any(self, x: float, y: float, yaw: float) -> bool:
+        """The footprint at (x, y, yaw) overlaps an obstacle: one separating-axis test
+        against every box at once (the footprint's two axes and each box's own two),
+        and the footprint's distance to every disc centre."""
+        centers, halves, axes, disc_c, disc_r = self._arrays
+        half = np.asarray(self.half_extents, float)
+        c, s = math.cos(yaw), math.sin(yaw)
+        mine = np.array([[c, s], [-s, c]])  # the footprint's axes (rows)
+        p = np.array([x, y])
+        if len(centers):
+            d = centers - p  # (k, 2)
+            hit = np.ones(len(centers), bool)
+            for k in range(2):  # along the footprint's axes
+                u = mine[k]
+                r_box = halves[:, 0] * np.abs(axes[:, 0] @ u) + halves[:, 1] * np.abs(axes[:, 1] @ u)
+                hit &= np.abs(d @ u) <= half[k] + r_box
+            for k in range(2):  # along each box's own axes
+                u = axes[:, k]  # (k, 2)
+                r_foot = half[0] * np.abs(u @ mine[0]) + half[1] * np.abs(u @ mine[1])
+                hit &= np.abs(np.sum(d * u, axis=1)) <= halves[:, k] + r_foot
+            if hit.any():
+                return True
+        if len(disc_c):
+            local = (disc_c - p) @ mine.T  # disc centres in the footprint's frame
+            q = np.maximum(np.abs(local) - half, 0.0)
+            if np.any(np.hypot(q[:, 0], q[:, 1]) < disc_r):
+                return True
+        return False
 
 
 def yaw_schedule(footprint: BaseFootprint, points: np.ndarray, yaw_start: float, yaw_goal: float,

@@ -111,6 +111,7 @@ class Grasp:
     link: str
     pose: np.ndarray
     tool: str | None = None
+    root: str | None = None  # the object's root constraint while this grasp holds it (None: the object's)
 
 
 @dataclass
@@ -144,7 +145,9 @@ class SceneObject:
     ``root`` is the root constraint: ``fixed`` (held at ``pose``: the AKR chain constraint),
     ``planar`` (keeps z, roll, pitch: pushed along the floor) or ``floating`` (none).
     ``joints`` holds the initial value of every moving joint. ``tip`` (tools only) is the
-    link other objects' tool grasps attach to.
+    link other objects' tool grasps attach to. A grasp may name its own root constraint
+    (:meth:`root_held_by`): trash swept along the floor by a broom's head (``planar``) is
+    lifted by the gripper (``floating``).
     """
 
     name: str
@@ -158,6 +161,10 @@ class SceneObject:
     goals: dict[str, Goal] = field(default_factory=dict)
     regions: dict[str, Region] = field(default_factory=dict)
     tip: str | None = None
+
+    def root_held_by(self, grasp: str) -> str:
+        """The root constraint while grasp ``grasp`` holds the object."""
+        return self.grasps[grasp].root or self.root
 
     def link_poses(self, q: Mapping[str, float] | None = None) -> dict[str, np.ndarray]:
         """World pose of every link, at the initial joint values overridden by ``q``."""
@@ -193,7 +200,7 @@ class Problem:
 
 TOP_KEYS = ("name", "description", "robot", "base", "arena", "start", "obstacles", "objects", "pddl", "actions")
 OBJECT_KEYS = ("kind", "urdf", "root", "xyz", "rpy", "joints", "grasps", "goals", "regions", "tip")
-GRASP_KEYS = ("link", "xyz", "rpy", "tool")
+GRASP_KEYS = ("link", "xyz", "rpy", "tool", "root")
 GOAL_KEYS = ("joints", "tolerance", "link", "xyz", "rpy", "angle_tolerance", "support")
 REGION_KEYS = ("x", "y", "yaw", "goal")
 
@@ -456,7 +463,10 @@ class _Loader:
             self.table(gt, gf, GRASP_KEYS, required=("link", "xyz"))
             link = self.link(gt["link"], f"{gf}.link", tree, rel)
             tool = self.string(gt["tool"], f"{gf}.tool") if "tool" in gt else None
-            grasps[g] = Grasp(g, link, self.pose(gt, gf), tool)
+            held_root = gt.get("root")
+            if held_root is not None and held_root not in ROOT_CONSTRAINTS:
+                self.fail(f"{gf}.root", f"unknown root constraint {_show(held_root)}; allowed: {', '.join(ROOT_CONSTRAINTS)}")
+            grasps[g] = Grasp(g, link, self.pose(gt, gf), tool, held_root)
 
         goals = {g: self.goal(g, gt, f"{fld}.goals.{g}", tree, rel)
                  for g, gt in self.named_tables(t.get("goals", {}), f"{fld}.goals").items()}

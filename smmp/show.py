@@ -54,7 +54,7 @@ def frames(problem, result: dict, where: str = "result") -> list[Frame]:
 
     robot = problem.robot
     world = initial_world(problem, tuple(result["start"]))
-    held = None  # (object, grasped link, ee -> link)
+    held = []  # (object, grasp, grasped link, ee -> link): the gripper's, then a held tool tip's
     out = []
     for i, step in enumerate(result["steps"]):
         traj = step.get("trajectory")
@@ -72,10 +72,10 @@ def frames(problem, result: dict, where: str = "result") -> list[Frame]:
             rposes = forward_kinematics(robot.tree, arm, robot.base_pose(base))
             for name, obj in problem.scene.objects.items():
                 world.object_joints[name].update({j: values[j] for j in obj.joints if j in values})
-            if held is not None and problem.object(held[0]).root != "fixed":
-                obj = problem.object(held[0])
-                rel = forward_kinematics(obj.tree, world.object_joints[held[0]])  # root at identity
-                world.object_poses[held[0]] = rposes[robot.ee_link] @ held[2] @ inv(rel[held[1]])
+            for name, grasp, link, attach in held:  # a tool and what its tip holds move with the hand
+                if problem.object(name).root_held_by(grasp) != "fixed":
+                    rel = forward_kinematics(problem.object(name).tree, world.object_joints[name])  # root at identity
+                    world.object_poses[name] = rposes[robot.ee_link] @ attach @ inv(rel[link])
             objects = []
             for name, obj in problem.scene.objects.items():
                 objects += _shapes(obj.tree, object_link_poses(problem, world, name))
@@ -84,9 +84,9 @@ def frames(problem, result: dict, where: str = "result") -> list[Frame]:
             obj_name = step["object"]
             link = problem.object(obj_name).grasps[step["param"]].link
             T_link = object_link_poses(problem, world, obj_name)[link]
-            held = (obj_name, link, inv(rposes[robot.ee_link]) @ T_link)
+            held.append((obj_name, step["param"], link, inv(rposes[robot.ee_link]) @ T_link))
         elif step["verb"] == "place-akr":
-            held = None
+            held = [h for h in held if h[0] != step["object"]]
     return out
 
 

@@ -240,3 +240,19 @@ def test_yaw_schedule_reports_a_gap_no_heading_fits():
     walls = (Box2D((0.0, 1.2), (0.05, 1.0)), Box2D((0.0, -1.2), (0.05, 1.0)))  # gap 0.4 m: too narrow
     pts = np.stack([np.linspace(-1.5, 1.5, 25), np.zeros(25)], axis=1)
     assert yaw_schedule(BaseFootprint(walls, (0.5, 0.3)), pts, 0.0, 0.0, (-np.pi, np.pi), 0.5) is None
+
+
+def test_the_footprint_free_test_agrees_with_the_separating_axis_predicate():
+    # free() tests every obstacle at once (the seeder's hot path); it must say what the
+    # per-obstacle predicate says, for turned boxes and discs, at any heading
+    from smmp.basegrid import BaseFootprint, Box2D, Disc2D
+
+    rng = np.random.default_rng(3)
+    obstacles = tuple(Box2D((float(x), float(y)), (float(a), float(b)), float(t))
+                      for x, y, a, b, t in rng.uniform([-4, -4, 0.05, 0.05, -3], [4, 4, 1.5, 0.6, 3], (12, 5)))
+    obstacles += tuple(Disc2D((float(x), float(y)), float(r)) for x, y, r in rng.uniform([-4, -4, 0.1], [4, 4, 0.5], (4, 3)))
+    fp = BaseFootprint(obstacles, (0.495, 0.335))
+    poses = rng.uniform([-5, -5, -np.pi], [5, 5, np.pi], (2000, 3))
+    fast = [fp.free(x, y, yaw) for x, y, yaw in poses]
+    slow = [not fp.blocked(np.array([[x, y]]), yaw)[0] for x, y, yaw in poses]
+    assert fast == slow and 0 < sum(fast) < len(fast)
