@@ -156,19 +156,28 @@ def blocked_predicate(
         half = np.asarray(footprint.half_extents, float)
         fyaw = float(footprint.yaw)
 
+        reach = circumradius(half) + inflation  # beyond this plus an obstacle's own radius: no contact
+        spans = [(np.asarray(o.center, float), o.radius if isinstance(o, Disc2D) else circumradius(o.half_extents))
+                 for o in obstacles]
+
         def is_blocked(xy: np.ndarray) -> np.ndarray:
             xy = np.asarray(xy, float).reshape(-1, 2)
             centers = xy + off
             out = np.zeros(len(xy), bool)
-            for o in obstacles:
+            for o, (oc, radius) in zip(obstacles, spans):
+                # broad phase: only the footprints within reach of the obstacle's bounding disc
+                near = np.flatnonzero(np.sum((centers - oc) ** 2, axis=1) <= (reach + radius) ** 2)
+                if len(near) == 0:
+                    continue
+                c = centers[near]
                 if isinstance(o, Disc2D):
                     box = Box2D(tuple(np.zeros(2)), tuple(half), fyaw)
-                    d = _point_box_distance(np.asarray(o.center, float)[None] - centers, box)
-                    out |= d < o.radius + inflation
+                    hit = _point_box_distance(oc[None] - c, box) < o.radius + inflation
                 elif inflation > 0:
-                    out |= _box_box_distance(centers, half, fyaw, o) < inflation
+                    hit = _box_box_distance(c, half, fyaw, o) < inflation
                 else:
-                    out |= _boxes_overlap(centers, half, fyaw, o)
+                    hit = _boxes_overlap(c, half, fyaw, o)
+                out[near] |= hit
             return out
 
         return is_blocked
