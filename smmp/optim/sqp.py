@@ -38,6 +38,7 @@ Jacobian callbacks are where the robot lives: see :class:`ConstraintGroup`.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Callable, Literal, Sequence
 
@@ -834,7 +835,9 @@ class _QpsolversQP(_SplitQP):
         b = u[rows_eq] if len(rows_eq) else None
         qp = qpsolvers.Problem(self._Pfull, self.q.copy(), ineq, h, A, b, xl, xu)
         try:
-            sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **self.settings.osqp_settings)
+            with warnings.catch_warnings():  # "warm-start values are not available for this solver", per QP
+                warnings.filterwarnings("ignore", message=".*warm.start.*", category=UserWarning)
+                sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **self.settings.osqp_settings)
         except Exception as exc:  # a backend's own error on this QP: a failed solve, not a crash
             return _QPResult(None, None, f"{self.name}: {type(exc).__name__}: {exc}"[:200], 0)
         if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):
