@@ -94,53 +94,144 @@ def static_polygons(problem) -> list[tuple[str, np.ndarray]]:
     return [(o.name, footprint(o.shape, o.pose)) for o in problem.scene.obstacles.values()]
 
 
+PANELS_FROM = 5  # a plan of this many actions also gets one panel per action
+
+
+def palette(n: int) -> list:
+    """``n`` colours, one per action: matplotlib's default cycle for up to 10, then the
+    saturated ``Dark2`` and ``Set1`` after it (up to 27), then evenly spaced along ``turbo``."""
+    import matplotlib.pyplot as plt
+
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    if n <= 10:
+        return cycle
+    more = list(cycle) + [plt.get_cmap("Dark2")(i) for i in range(8)] + [plt.get_cmap("Set1")(i) for i in range(9)]
+    if n <= len(more):
+        return more[:n]
+    return [plt.get_cmap("turbo")(i / (n - 1)) for i in range(n)]
+
+
 def figure(problem, result: dict, out_base: Path, every: int = 4, where: str = "result") -> list[Path]:
+    """The plan from above. Up to ``PANELS_FROM - 1`` actions: one view with the robot
+    outlined every ``every`` waypoints. Longer plans: an overview (each action's base path,
+    numbered, and the robot where each action ends) above one zoomed panel per action."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon
+
+    from smmp.replay import replay
 
     fr = frames(problem, result, where)
-    fig, ax = plt.subplots(figsize=(8, 7))
+    replayed = {r.index: r for r in replay(problem, result, where=where)}
+    steps = sorted({f.step for f in fr})
+    colors = palette(len(result["steps"]))
+    if len(steps) < PANELS_FROM:
+        fig, ax = plt.subplots(figsize=(8, 7))
+        _scene(ax, problem)
+        for k, f in enumerate(fr):
+            if k % every == 0 or k == len(fr) - 1:
+                _outline(ax, f, colors[f.step % len(colors)])
+        _paths(ax, fr, steps, colors, numbered=False)
+        _markers(ax, problem, result, replayed.values())
+        ax.legend(fontsize=7, loc="best")
+        _title(ax, result)
+        return save_figure(fig, out_base)
+    cols = min(6, len(steps))
+    rows = -(-len(steps) // cols)
+    arena = problem.scene.arena
+    over_h = 2.9 * cols * 0.62 * (arena.y[1] - arena.y[0]) / (arena.x[1] - arena.x[0])
+    fig = plt.figure(figsize=(2.9 * cols, over_h + 2.6 * rows))
+    grid = fig.add_gridspec(1 + rows, cols, height_ratios=[over_h] + [2.6] * rows)
+    ax = fig.add_subplot(grid[0, :])
+    _scene(ax, problem)
+    for step in steps:  # the robot where each action ends: the plan's key configurations
+        last = [f for f in fr if f.step == step][-1]
+        _outline(ax, last, colors[step % len(colors)], objects=step == steps[-1])
+    _paths(ax, fr, steps, colors, numbered=True)
+    _markers(ax, problem, result, replayed.values())
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    _title(ax, result)
+    for n, step in enumerate(steps):
+        pax = fig.add_subplot(grid[1 + n // cols, n % cols])
+        mine = [f for f in fr if f.step == step]
+        _scene(pax, problem)
+        for k, f in enumerate(mine):
+            if k % every == 0 or k == len(mine) - 1:
+                _outline(pax, f, colors[step % len(colors)], objects=k == len(mine) - 1)
+        _paths(pax, fr, [step], colors, numbered=False)
+        if step in replayed:
+            _markers(pax, problem, None, [replayed[step]])
+        _zoom(pax, mine, [replayed[step]] if step in replayed else [])
+        pax.set_title(f"{step + 1}. {mine[0].action}", fontsize=7)
+        pax.tick_params(labelsize=6)
+        pax.set_xlabel("")
+        pax.set_ylabel("")
+    return save_figure(fig, out_base)
+
+
+def _scene(ax, problem) -> None:
+    from matplotlib.patches import Polygon
+
     for _, poly in static_polygons(problem):
         ax.add_patch(Polygon(poly, closed=True, color="0.55"))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, f in enumerate(fr):
-        c = colors[f.step % len(colors)]
-        if k % every == 0 or k == len(fr) - 1:
-            for poly in f.objects:
-                ax.add_patch(Polygon(poly, closed=True, fill=False, ec="tab:brown", lw=0.6, alpha=0.6))
-            for poly in f.robot:
-                ax.add_patch(Polygon(poly, closed=True, fill=False, ec=c, lw=0.6, alpha=0.7))
-    for step in sorted({f.step for f in fr}):
-        pts = np.array([f.base[:2] for f in fr if f.step == step])
-        ax.plot(pts[:, 0], pts[:, 1], "-", color=colors[step % len(colors)], lw=2,
-                label=[f.action for f in fr if f.step == step][0])
     arena = problem.scene.arena
     ax.set_xlim(*arena.x)
     ax.set_ylim(*arena.y)
     ax.set_aspect("equal")
-    _start_and_goal_markers(ax, problem, result, where)
-    status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
-    ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
-    ax.legend(fontsize=7, loc="best")
-    return save_figure(fig, out_base)
-
-
-def _start_and_goal_markers(ax, problem, result: dict, where: str = "result") -> None:
-    """Axes in metres; the start pose, each pick's grasp target and each place's goal state."""
-    from matplotlib.patches import Polygon
-
-    from smmp.replay import replay
-
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    x, y, yaw = (float(v) for v in result["start"])
-    ax.plot(x, y, "o", ms=8, mfc="white", mec="k", label="start", zorder=5)
-    ax.annotate("", (x + 0.5 * np.cos(yaw), y + 0.5 * np.sin(yaw)), (x, y), arrowprops={"arrowstyle": "->"})
+
+
+def _outline(ax, f: Frame, color, objects: bool = True) -> None:
+    from matplotlib.patches import Polygon
+
+    if objects:
+        for poly in f.objects:
+            ax.add_patch(Polygon(poly, closed=True, fill=False, ec="tab:brown", lw=0.6, alpha=0.6))
+    for poly in f.robot:
+        ax.add_patch(Polygon(poly, closed=True, fill=False, ec=color, lw=0.6, alpha=0.7))
+
+
+def _paths(ax, fr: list[Frame], steps, colors, numbered: bool) -> None:
+    """Each action's base path in its colour (with its number at the path's end)."""
+    for step in steps:
+        pts = np.array([f.base[:2] for f in fr if f.step == step])
+        c = colors[step % len(colors)]
+        action = [f.action for f in fr if f.step == step][0]
+        ax.plot(pts[:, 0], pts[:, 1], "-", color=c, lw=2, label=f"{step + 1}. {action}" if numbered else action)
+        if numbered:
+            ax.annotate(str(step + 1), pts[-1], fontsize=7, fontweight="bold", color=c, ha="center", va="center",
+                        bbox={"boxstyle": "circle,pad=0.15", "fc": "white", "ec": c, "lw": 0.8}, zorder=6)
+
+
+def _zoom(ax, mine: list[Frame], replayed, margin: float = 0.3, least: float = 2.5) -> None:
+    """Limit the axes to the action's robot (every waypoint) and its target (a pick's
+    grasp, a pose goal) plus ``margin``, at least ``least`` metres a side."""
+    targets = [np.asarray(r.problem.goal.pose)[:2, 3] for r in replayed if hasattr(r.problem.goal, "pose")]
+    pts = np.vstack([poly for f in mine for poly in f.robot] + [t[None] for t in targets])
+    lo, hi = pts.min(axis=0) - margin, pts.max(axis=0) + margin
+    mid, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, least / 2)
+    ax.set_xlim(mid[0] - half[0], mid[0] + half[0])
+    ax.set_ylim(mid[1] - half[1], mid[1] + half[1])
+
+
+def _title(ax, result: dict) -> None:
+    status = "success" if result["success"] else f"failed: {result['failure_reason'][:60]}"
+    ax.set_title(f"{result['problem']} [{result.get('method', '?')}] seed {result.get('seed')}: {status}", fontsize=9)
+
+
+def _markers(ax, problem, result: dict | None, replayed) -> None:
+    """The start pose (with ``result``), each pick's grasp target and each place's goal
+    state among the ``replayed`` steps."""
+    from matplotlib.patches import Polygon
+
+    if result is not None:
+        x, y, yaw = (float(v) for v in result["start"])
+        ax.plot(x, y, "o", ms=8, mfc="white", mec="k", label="start", zorder=5)
+        ax.annotate("", (x + 0.5 * np.cos(yaw), y + 0.5 * np.sin(yaw)), (x, y), arrowprops={"arrowstyle": "->"})
     labelled = set()
-    for step in replay(problem, result, where=where):
+    for step in replayed:
         goal, spec = step.problem.goal, step.spec
         if spec.verb == "pick-akr":
             p = np.asarray(goal.pose)[:3, 3]
@@ -163,4 +254,5 @@ def _start_and_goal_markers(ax, problem, result: dict, where: str = "result") ->
                                          ec="tab:green", ls="--", lw=1.2,
                                          label=None if "goal" in labelled else "goal state"))
                     labelled.add("goal")
+        labelled.add("goal")
         labelled.add("goal")

@@ -38,11 +38,16 @@ UNLIMITED = 1e3  # stands in for an infinite limit (a joint without a URDF veloc
 DEFAULT_DT = 0.01  # s between exported samples (100 Hz)
 DENSIFY = 4  # spline knots per waypoint segment: with 1, a spline bulged 3.6 cm off the door plan's chords; with 4, < 1 cm
 #: (spline end condition, TOPP-RA grid points per knot interval, fraction of the limits
-#: planned with), tried in order until TOPP-RA succeeds and the samples hold the limits
-#: (they are enforced at grid points only). "not-a-knot" follows the waypoints most closely
-#: and times them best; "clamped" (zero path tangent at the ends) is better conditioned
-#: where the former fails; grids much denser than 20 per knot get badly conditioned.
-ATTEMPTS = tuple((bc, n, f) for bc in ("not-a-knot", "clamped") for n, f in ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8)))
+#: planned with, how the acceleration constraint is discretised), tried in order until
+#: TOPP-RA succeeds and the samples hold the limits (they are enforced at grid points only).
+#: "not-a-knot" follows the waypoints most closely and times them best; "clamped" (zero
+#: path tangent at the ends) is better conditioned where the former fails; grids much
+#: denser than 20 per knot get badly conditioned. Last, collocation: on long, slow paths
+#: (path tangents of a few centimetres per waypoint, e.g. 4 m of base travel over 30
+#: waypoints) the interpolation scheme's problem is reported "not controllable" even where
+#: standing still is feasible; collocation times them.
+ATTEMPTS = tuple((bc, n, f, scheme) for scheme in ("interpolation", "collocation") for bc in ("not-a-knot", "clamped")
+                 for n, f in ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8)))
 
 
 @dataclass(frozen=True)
@@ -122,11 +127,13 @@ def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float 
     knots = np.linspace(0.0, len(W) - 1.0, DENSIFY * (len(W) - 1) + 1)  # in waypoint units
     points = interpolate_waypoints(W, knots)
     code = "not tried"
-    for bc_type, per_knot, safety in ATTEMPTS:
+    schemes = {"interpolation": constraint.DiscretizationType.Interpolation,
+               "collocation": constraint.DiscretizationType.Collocation}
+    for bc_type, per_knot, safety, scheme in ATTEMPTS:
         path = toppra.SplineInterpolator(knots, points, bc_type=bc_type)
         cons = [constraint.JointVelocityConstraint(np.column_stack([-safety * v, safety * v])),
                 constraint.JointAccelerationConstraint(np.column_stack([-safety * a, safety * a]),
-                                                       discretization_scheme=constraint.DiscretizationType.Interpolation)]
+                                                       discretization_scheme=schemes[scheme])]
         grid = np.linspace(0.0, len(W) - 1.0, per_knot * (len(knots) - 1) + 1)
         solver = algo.TOPPRA(cons, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
         timed = solver.compute_trajectory(0.0, 0.0)

@@ -149,3 +149,17 @@ def test_export_rejects_a_malformed_result(tmp_path):
          "success": True, "trajectory": {"joint_names": ["x"], "waypoints": [[0]]}}]}))
     status, _, err = run_cli("export", str(bad))
     assert status == 2 and "do not match the action's AKR" in err and err.count("\n") == 1
+
+
+def test_a_long_slow_path_is_timed_within_its_limits():
+    # a real household action (tests/data/timing): the interpolation scheme's TOPP-RA
+    # problem is reported not controllable for it; the collocation attempts time it
+    from pathlib import Path
+
+    data = json.loads((Path(__file__).parent / "data" / "timing" / "long_slow_path.json").read_text())
+    v = np.array(data["velocity"])
+    a = acceleration_limits(data["joint_names"], v)
+    timed = time_parameterise(Trajectory(tuple(data["joint_names"]), np.array(data["waypoints"])), v, a)
+    assert timed.duration > 0
+    assert np.all(np.abs(timed.velocities) <= v * 1.001) and np.all(np.abs(timed.accelerations) <= a * 1.001)
+    assert np.allclose(timed.positions[0], data["waypoints"][0]) and np.allclose(timed.positions[-1], data["waypoints"][-1])
