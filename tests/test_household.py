@@ -81,6 +81,24 @@ def test_the_broom_head_fits_the_gap_and_the_stick_clears_the_ball(problem):
     assert head[1] + 2 * 0.03 < gap  # the head's width plus the safety distance each side
 
 
+def test_the_task_planner_puts_the_drink_down_because_the_doors_are_in_each_others_way(problem, tmp_path):
+    # with the (in-the-way ...) facts: the paper's 18 actions, the drink waiting on the
+    # kitchen table; without them the planner opens the bedroom door first and carries the
+    # drink straight to the desk (16 actions)
+    from smmp.taskplan import SOLVED, create_task_planner, domain_path
+
+    fd = create_task_planner("fast-downward")
+    res = fd.solve(domain_path("akr"), problem.pddl)
+    assert res.status == SOLVED and res.valid and res.plan_length == 18
+    assert ("place-akr", ("robot", "drink", "on_kitchen_table")) in res.actions
+    loose = tmp_path / "no-conflict.pddl"
+    loose.write_text("".join(line for line in problem.pddl.read_text().splitlines(keepends=True)
+                             if "(in-the-way " not in line))
+    res = fd.solve(domain_path("akr"), loose)
+    assert res.status == SOLVED and res.valid and res.plan_length == 16
+    assert ("place-akr", ("robot", "drink", "on_kitchen_table")) not in res.actions
+
+
 @pytest.mark.skipif(not LONG, reason="18-action plan, about 30 s: set SMMP_LONG_TESTS=1")
 def test_household_serve_clean_plans_the_papers_18_actions_from_its_pddl(planned):
     result = json.loads(planned(NAME).read_text())
