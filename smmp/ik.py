@@ -34,7 +34,7 @@ class IKSettings:
 def _stacked(akr, q, goal):
     r, J = task_residual(akr, q, goal)
     if akr.chain_dim > 0:
-        rc, Jc = akr.chain_residual(q), akr.chain_jacobian(q)
+        rc, Jc = akr.chain_terms(q)
         r, J = np.concatenate([rc, r]), np.vstack([Jc, J])
     return r, J
 
@@ -78,7 +78,10 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
             if since >= settings.stall_iterations:
                 break  # no progress: a local minimum away from the goal
         clear = True
-        if collision_margin is not None and (avoiding or _converged(akr, q, tight, settings)):
+        # once per iteration (q is the same below), the chain part from the residual at hand
+        chain = r[: akr.chain_dim]
+        converged = (not len(chain) or np.max(np.abs(chain)) <= settings.chain_tol) and goal_reached(akr, q, tight)
+        if collision_margin is not None and (avoiding or converged):
             avoiding = True  # collisions are only pushed apart near a solution: cheaper
             d, Jd, ids = distance_rows(akr.compiled, q, collision_margin)
             close = d < margins[ids]
@@ -87,7 +90,7 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
                 w = settings.collision_weight
                 r = np.concatenate([r, w * (d[close] - margins[ids][close])])
                 J = np.vstack([J, w * Jd[close]])
-        if clear and _converged(akr, q, tight, settings):
+        if clear and converged:
             return q, True
         Ja = J[:, mask]
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
@@ -122,7 +125,8 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 near: tuple[float, float, float] | None = None,
                 near_spread: tuple[float, float] = (0.3, 0.6),
                 arm_uniform: float = 0.5) -> Callable[[np.random.Generator], np.ndarray]:
-    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere, or
+    """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
+    floating base at any height within its limits, level), or
     (half of the seeds, when ``near`` is given) normally spread around the base pose
     ``near``; in either case a pose ``free_pose`` accepts, when given (up to ``tries``
     draws). The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
@@ -132,7 +136,7 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     ``fixed`` joints (index -> value) set."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
     bx, by = akr.base_dofs[0], akr.base_dofs[1]
-    byaw = akr.base_dofs[2] if len(akr.base_dofs) == 3 else None
+    byaw, bz = akr.base_dof("base_yaw"), akr.base_dof("base_z")
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
 
@@ -153,6 +157,8 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
         q[bx], q[by] = xy
         if byaw is not None:
             q[byaw] = yaw
+        if bz is not None:  # a floating base: any height of its flight envelope
+            q[bz] = rng.uniform(lo[bz], hi[bz])
         if arm_spread is None or rng.random() < arm_uniform:
             q[arm] = rng.uniform(np.maximum(lo[arm], -np.pi), np.minimum(hi[arm], np.pi))
         else:

@@ -22,7 +22,7 @@ def listing(reg=None) -> dict:
         for comp in sorted(reg.components[kind].values(), key=lambda c: c.name):
             comps.append({
                 "kind": kind, "name": comp.name, "plugin": comp.plugin, "summary": comp.summary,
-                "available": comp.available, "unavailable": comp.unavailable,
+                "available": comp.available, "unavailable": comp.unavailable, "unused": list(comp.unused),
                 "params": [{"name": p.name, "type": p.type, "default": _plain(p.default), "help": p.help,
                             "allowed": p.range_text()}
                            for p in comp.params],
@@ -34,7 +34,10 @@ def listing(reg=None) -> dict:
     } for m in sorted(reg.methods.values(), key=lambda m: m.name)]
     families = [{"name": f.name, "plugin": f.plugin, "summary": f.summary}
                 for f in sorted(reg.families.values(), key=lambda f: f.name)]
-    return {"components": comps, "methods": methods, "families": families}
+    presets = [{"name": p.name, "plugin": p.plugin, "summary": p.summary, "problems": list(p.problems),
+                "stacks": {n: dict(d) for n, d in p.stacks.items()}, "trials": p.trials, "settings": dict(p.settings)}
+               for p in sorted(reg.presets.values(), key=lambda p: p.name)]
+    return {"components": comps, "methods": methods, "families": families, "presets": presets}
 
 
 def _plain(value):
@@ -50,6 +53,8 @@ def run(args) -> int:
         print(f"{comp['kind']:<15} {comp['name']:<20} [{comp['plugin']}]  {comp['summary']}")
         if not comp["available"]:
             print(f"{'':<17}UNAVAILABLE: {comp['unavailable']}")
+        if comp["unused"]:
+            print(f"{'':<17}does not use the stack's {', '.join(comp['unused'])}")
         for p in comp["params"]:
             print(f"{'':<17}{p['name']} ({p['type']}) = {p['default']!r}  {p['help']}  [allowed: {p['allowed']}]")
     for m in data["methods"]:
@@ -58,6 +63,10 @@ def run(args) -> int:
         print(f"{'':<17}{parts}")
     for f in data["families"]:
         print(f"{'scene_family':<15} {f['name']:<20} [{f['plugin']}]  {f['summary']}")
+    for p in data["presets"]:
+        print(f"{'preset':<15} {p['name']:<20} [{p['plugin']}]  {p['summary']}")
+        print(f"{'':<17}problems {', '.join(p['problems'])}; {p['trials']} trials; settings {p['settings']}; "
+              f"stacks {', '.join(p['stacks'])}")
     if not data["components"] and not data["methods"] and not data["families"]:
         print("no plugins installed")
     return 0
