@@ -74,10 +74,6 @@ def test_a_scene_region_is_used_as_given():
     assert sampling.info["source"] == "scene" and sampling.other_joints == {} and sampling.arms is None
 
 
-# Passes on the branch that built it (bl2 alone); fails after merging the batched collision
-# queries and the household work (the last segment of the reach ends with the tip inside
-# the post's margin). Known and open, said in the session's closing note: not hidden.
-@pytest.mark.xfail(reason="bl2 stick-tip reach collides with the post after the merge; open", strict=False)
 def test_bl2_reaches_the_target_with_the_stick_tip(registry):
     result = plan("stick_tool_1", registry, "bl2", refiner={})  # the method as compare runs it
     assert result.success, result.failure_reason
