@@ -209,11 +209,12 @@ class RRTConnectBackend:
         if clear_start < 0:
             return fail(Failure.COLLISION, "start configuration in collision")
         asked = [query.q_goal, *query.alternatives][:max(1, s.max_goals)]
-        goals, rejected = [], []
+        goals, clearances, rejected = [], [], []
         for q in asked:
-            q_goal, failure, why = self.goal_state(problem, q_start, q)
+            q_goal, clearance, failure, why = self.goal_state(problem, q_start, q)
             if failure is None:
                 goals.append(q_goal)
+                clearances.append(clearance)
             else:
                 rejected.append((failure, why))
         info["goals"] = len(goals)
@@ -222,7 +223,7 @@ class RRTConnectBackend:
             info["goal_wrapped"] = bool(goals) and bool(np.any(np.abs(goals[0] - query.q_goal) > 1e-9))
         if not goals:
             return fail(*rejected[0])
-        clear_goal = min(min_clearance(compiled, q) for q in goals)
+        clear_goal = min(clearances)
         margin = max(0.0, min(s.clearance, START_GOAL_MARGIN * clear_start, START_GOAL_MARGIN * clear_goal))
         info["clearance_m"] = margin
         lo, hi = self.bounds(problem, np.array(goals))
@@ -256,9 +257,9 @@ class RRTConnectBackend:
         return fail(failure, reason or f"no solution within {budget:.1f} s{towards}", attempt)
 
     def goal_state(self, problem: MotionProblem, q_start: np.ndarray, q: np.ndarray):
-        """A refiner's goal as the planner's goal state: wrapped towards the start, on the
-        chain manifold, still reaching the task goal, not in collision; or why not
-        (``(None, failure, reason)``)."""
+        """A refiner's goal as the planner's goal state and its clearance: wrapped towards
+        the start, on the chain manifold, still reaching the task goal, not in collision;
+        or why not (``(None, None, failure, reason)``)."""
         akr = problem.akr
         q_goal = np.asarray(q, dtype=float).copy()
         if self.settings.wrap_goal:
@@ -266,13 +267,15 @@ class RRTConnectBackend:
         if akr.chain_dim > 0:
             q_goal, ok = project(akr, q_goal, tolerance=min(1e-6, self.settings.constraint_tolerance))
             if not ok:
-                return None, Failure.CHAIN, (f"goal configuration is off the chain manifold "
+                return None, None, Failure.CHAIN, (f"goal configuration is off the chain manifold "
                                              f"(error {chain_error(akr, q_goal):.3g})")
             if not goal_reached(akr, q_goal, problem.goal):
-                return None, Failure.GOAL, "goal configuration misses the task goal once projected onto the chain manifold"
-        if min_clearance(akr.compiled, q_goal) < 0:
-            return None, Failure.COLLISION, "goal configuration in collision"
-        return q_goal, None, ""
+                return None, None, Failure.GOAL, ("goal configuration misses the task goal once projected onto "
+                                                  "the chain manifold")
+        clearance = min_clearance(akr.compiled, q_goal)
+        if clearance < 0:
+            return None, None, Failure.COLLISION, "goal configuration in collision"
+        return q_goal, clearance, None, ""
 
     def _plan_once(self, problem, q_start, goals, lo, hi, margin, plan_time, deadline, seed) -> dict:
         """One OMPL setup and solve towards any of ``goals`` (OMPL goal states: RRT-Connect
