@@ -95,12 +95,11 @@ def generated_problems(spec: str, out: Path, registry) -> tuple[str, list[str]]:
     return family.name, folders
 
 
-def stack_specs(args, registry) -> dict[str, dict]:
+def stack_specs(args, registry, preset=None) -> dict[str, dict]:
     from smmp.components import KINDS
     from smmp.stack import read_stack_toml, stack_from_dict
 
     specs: dict[str, dict] = {}
-    preset = registry.preset(args.preset, "--preset") if args.preset else None
     if (args.methods is not None and args.methods.strip() == "none") or (preset and args.methods is None):
         methods = []  # only the --stack files (and the preset's stacks)
     else:
@@ -167,9 +166,9 @@ def run(args) -> int:
     from smmp.locate import scene_hash
     from smmp.outputs import write_atomic
     from smmp.plots import comparison_figure, cumulative_success_figure
-    from smmp.registry import default_registry
-
     from dataclasses import replace
+
+    from smmp.registry import default_registry
 
     registry = default_registry()
     preset = registry.preset(args.preset, "--preset") if args.preset else None
@@ -194,7 +193,7 @@ def run(args) -> int:
     if preset:
         settings = replace(settings, **preset.settings)
     check_output_dir(args.out)
-    specs = stack_specs(args, registry)
+    specs = stack_specs(args, registry, preset)
     out = Path(args.out)
     problems, family_of = [], {}  # family_of: generated problem name -> its family
     for ref in filter(None, (p.strip() for p in args.problems.split(","))):
