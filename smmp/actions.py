@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smmp import angles
 from smmp.errors import SmmpError
 from smmp.kinematics import se3
 from smmp.kinematics.akr import GraspedObject, build_robot_akr
@@ -107,6 +108,26 @@ class ActionProblem:
     weights: np.ndarray
     seed_reach: tuple[float, float] = SEED_REACH  # IK base seeds in this annulus around target_xy
     carried_base: tuple[float, float, float] | None = None  # base pose moved rigidly with the grasped link
+    # where goal selection measures travel from and seeds the arm around: for an empty
+    # hand's approach (a pick without a tool), the start with the arm tucked (the arm pose
+    # the last action left says nothing about the next object; the A* warm start folds the
+    # arm while the base drives), else None (the start)
+    reference: np.ndarray | None = None
+
+
+def heading_window(robot, world: WorldState):
+    """The robot with its yaw limits a full turn centred on the heading it starts the action
+    with: any heading is then at most half a turn away, as for a base that turns freely.
+    (With fixed limits of ±π, a base facing west had to turn all the way round to face a
+    little further, after a previous action left it at π.) A robot whose yaw really is
+    limited keeps its limits."""
+    from dataclasses import replace
+
+    lo, hi = robot.base_limits.get("base_yaw", (-np.pi, np.pi))
+    if hi - lo < 2 * np.pi - 1e-9:
+        return robot
+    yaw = float(world.robot.get("base_yaw", 0.0))
+    return replace(robot, base_limits={**robot.base_limits, "base_yaw": (yaw - np.pi, yaw + np.pi)})
 
 
 def tool_link(tool: str, link: str) -> str:
@@ -154,7 +175,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
     carried, resting = None, ()
     if action.verb == "pick-akr":
         grasp = obj.grasps[action.param]
-        ee, body, carried_links = robot.ee_link, robot, []
+        ee, body, carried_links = robot.ee_link, heading_window(robot, world), []
         if grasp.tool is None:
             if world.held is not None:
                 raise SmmpError(f"{action}: the gripper already holds {world.held.object!r}")
@@ -165,7 +186,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
                                 "the gripper must hold it first (pick-akr)")
             if world.held_by_tip is not None:
                 raise SmmpError(f"{action}: the tip of {grasp.tool!r} already holds {world.held_by_tip.object!r}")
-            body = robot_holding(problem, world)
+            body = heading_window(robot_holding(problem, world), world)
             ee = tool_link(grasp.tool, problem.object(grasp.tool).tip)
             touching = [ee]
             carried_links = [tool_link(grasp.tool, n) for n in problem.object(grasp.tool).tree.links]
@@ -173,7 +194,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
         # the object is an obstacle, except where the gripper (or the tool tip) touches it
         static = static_geometry(problem, world, exclude=world.carried())
         statics_of_link = [n for n, _, _ in static if n.startswith(f"{action.object}/{grasp.link}/")]
-        disabled = [(g, s) for g in touching for s in statics_of_link] + _release_pairs(problem, world, body, static)
+        disabled = [(g, s) for g in touching for s in statics_of_link] + _release_exempt(problem, world, body, static)
         akr, q_start = _exempt_resting_contacts(body, None, static, disabled, world.robot, carried_links,
                                                 settings.contact_margin)
         T_goal = object_link_poses(problem, world, action.object)[grasp.link] @ grasp.pose
@@ -189,7 +210,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             raise SmmpError(f"{action}: the tip of {action.object!r} still holds {world.held_by_tip.object!r}")
         g = obj.goals[action.param]
         static = static_geometry(problem, world, exclude=world.carried())
-        body = robot_holding(problem, world) if by_tip else robot
+        body = heading_window(robot_holding(problem, world) if by_tip else robot, world)
         attachment = GraspedObject(
             tree=obj.tree, root_pose=world.object_poses[action.object], joint_values=world.object_joints[action.object],
             grasped_link=held.link, attachment=held.attach, root_constraint=obj.root)
@@ -197,7 +218,7 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
         if by_tip:
             carried_links += [tool_link(world.held.object, n) for n in problem.object(world.held.object).tree.links]
             seed_reach = (SEED_REACH[0], SEED_REACH[1] + _tool_reach(problem, world))
-        disabled = _goal_contacts(obj, world, g, static, settings.contact_margin) + _release_pairs(
+        disabled = _goal_contacts(obj, world, g, static, settings.contact_margin) + _release_exempt(
             problem, world, body, static)
         akr, q_start = _exempt_resting_contacts(body, attachment, static, disabled,
                                                 {**world.robot, **world.object_joints[action.object]},
@@ -219,15 +240,21 @@ def build_action_problem(problem, world: WorldState, action: Action, settings: P
             poses = object_link_poses(problem, world, action.object)
             extra = float(np.linalg.norm(poses[g.link][:2, 3] - poses[held.link][:2, 3]))
             seed_reach = (seed_reach[0], seed_reach[1] + extra)
+    resting = tuple(sorted(set(resting) | set(_release_pairs(problem, world, akr, q_start, settings.safety_distance))))
     weights = np.zeros(akr.compiled.nq)
     weights[list(akr.base_dofs)] = [BASE_JOINT_WEIGHTS[n] for n in akr.base_joint_names]
     weights[list(akr.arm_dofs)] = np.resize(ARM_WEIGHTS, len(akr.arm_dofs))
     footprint = base_footprint(problem, static)
     scene = SceneContext(grid=base_grid(problem, footprint), footprint=footprint, base_region=base_region(obj, action))
+    arm_home = tuple(float(robot.home[n]) for n in akr.arm_joint_names) if set(akr.arm_joint_names) <= set(robot.home) else ()
     mp = MotionProblem(action=str(action), akr=akr, q_start=q_start, goal=goal,
-                       safety_distance=settings.safety_distance, scene=scene, resting_pairs=resting)
+                       safety_distance=settings.safety_distance, scene=scene, resting_pairs=resting, arm_home=arm_home)
+    reference = None
+    if action.verb == "pick-akr" and obj.grasps[action.param].tool is None and arm_home:
+        reference = q_start.copy()
+        reference[list(akr.arm_dofs)] = arm_home
     return ActionProblem(action, mp, np.asarray(target_xy, dtype=float), fixed, weights,
-                         seed_reach, carried)
+                         seed_reach, carried, reference)
 
 
 def base_region(obj, action: Action):
@@ -325,19 +352,65 @@ def _support_near_goal(obj, world: WorldState, goal, static, distance: float) ->
     return {n for n, shape, pose in mine if any(shape_distance(a, T, shape, pose) < distance for a, T in placed)}
 
 
-def _release_pairs(problem, world: WorldState, body, static) -> list[tuple[str, str]]:
-    """The hand (or the held tool's tip) against the link the last place let go of: the
-    next motion starts at it, as a pick ends at its grasp (the allowed-collision rule of
-    the retreat)."""
+def _released_hand(problem, world: WorldState) -> tuple[set[str], str, str]:
+    """(hand links, released object, released link) of the last place's release, or empty."""
     r = world.released
     if r is None:
-        return []
+        return set(), "", ""
     if r.tool is None:
-        hand = _ee_rigid_group(problem.robot.tree, problem.robot.ee_link)
-    else:
-        hand = [tool_link(r.tool, problem.object(r.tool).tip)]
-    statics = [n for n, _, _ in static if n.startswith(f"{r.object}/{r.link}/")]
+        return set(_ee_rigid_group(problem.robot.tree, problem.robot.ee_link)), r.object, r.link
+    return {tool_link(r.tool, problem.object(r.tool).tip)}, r.object, r.link
+
+
+def _release_exempt(problem, world: WorldState, body, static) -> list[tuple[str, str]]:
+    """The hand (or the held tool's tip) against the link the last place let go of: the
+    next motion starts at it, as a pick ends at its grasp (the allowed-collision rule of the
+    retreat; the rest of that object: :func:`_release_pairs`)."""
+    hand, name, link = _released_hand(problem, world)
+    statics = [n for n, _, _ in static if n.startswith(f"{name}/{link}/")]
     return [(h, s) for h in hand if h in body.tree.links for s in statics]
+
+
+def _release_pairs(problem, world: WorldState, akr, q_start, safety: float) -> tuple[int, ...]:
+    """Pairs of the hand and the rest of the object the last place let go of (a door's
+    panel beside its handle) that start closer than the safety distance: during the next
+    action they keep none (contact pairs, like resting contact) but may not collide."""
+    from smmp.kinematics.collision import pair_distances
+
+    hand, name, _ = _released_hand(problem, world)
+    mine = f"{name}/"
+    ids = [k for k, (a, b) in enumerate(akr.compiled.pair_names)
+           if hand and ((a in hand and b.startswith(mine)) or (b in hand and a.startswith(mine)))]
+    if not ids:
+        return ()
+    res = pair_distances(akr.compiled, q_start, ids)
+    return tuple(int(k) for k, d in zip(res.pair_ids, res.distance) if d < safety)
+
+
+RIDING_DISTANCE = 0.005  # m: a free object this close to a part of an articulated object rides on it
+
+
+def _move_riders(problem, before: WorldState, after: WorldState, name: str) -> None:
+    """Free (floating-root) objects resting on a part of ``name`` that the action moved go
+    with that part: a box in a drawer comes out with the drawer. Resting: within
+    ``RIDING_DISTANCE`` of the part's geometry before the action."""
+    from smmp.kinematics.compile import shape_distance
+
+    obj = problem.object(name)
+    if obj.root != "fixed" or not obj.tree.moving_joints():
+        return
+    old, new = object_link_poses(problem, before, name), object_link_poses(problem, after, name)
+    moved = [n for n in obj.tree.links if obj.tree.links[n].geometries and not np.allclose(old[n], new[n])]
+    for other, o in problem.scene.objects.items():
+        if other == name or o.root != "floating" or other in before.carried():
+            continue
+        mine = object_link_poses(problem, before, other)
+        parts = [(g.shape, mine[n] @ g.origin) for n, link in o.tree.links.items() for g in link.geometries]
+        for link in moved:
+            if any(shape_distance(a, Ta, g.shape, old[link] @ g.origin) <= RIDING_DISTANCE
+                   for a, Ta in parts for g in obj.tree.links[link].geometries):
+                after.object_poses[other] = new[link] @ se3.inv(old[link]) @ before.object_poses[other]
+                break
 
 
 def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndarray) -> WorldState:
@@ -346,6 +419,8 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
     and detaches it, and an object still carried follows the hand."""
     akr = ap.problem.akr
     w = world.with_robot(_robot_values(akr, q_final))
+    if "base_yaw" in w.robot:  # the same heading, written in (−π, π] (each action's limits centre on it)
+        w.robot["base_yaw"] = angles.wrap(w.robot["base_yaw"])
     action = ap.action
     T_ee = akr.compiled.link_pose(q_final, problem.robot.ee_link)
     w.released = None
@@ -362,6 +437,7 @@ def apply_action(problem, world: WorldState, ap: ActionProblem, q_final: np.ndar
         w.object_joints[action.object].update(akr.object_values(q_final))
         if obj.root != "fixed":  # a fixed root stays exactly where it is (no chain drift)
             w.object_poses[action.object] = akr.compiled.link_pose(q_final, obj.tree.root)
+        _move_riders(problem, world, w, action.object)
         if w.held_by_tip is not None and w.held_by_tip.object == action.object:
             w.released = Release(action.object, w.held_by_tip.link, w.held.object)
             w.held_by_tip = None

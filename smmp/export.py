@@ -51,7 +51,8 @@ def timed_steps(problem, result: dict, dt: float = DEFAULT_DT, where: str = "res
             continue
         vel, acc = action_limits(s.compiled, problem.robot)
         try:
-            timed = time_parameterise(s.trajectory, vel, acc, dt=dt)
+            timed = time_parameterise(s.trajectory, vel, acc, dt=dt,
+                                      position_limits=(s.compiled.lower, s.compiled.upper))
         except SmmpError:
             if s.success:
                 raise

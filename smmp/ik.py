@@ -63,7 +63,7 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
         margins = np.full(len(akr.compiled.pair_names), float(collision_margin))
         margins[list(resting)] = 0.0
     lo, hi = akr.compiled.lower, akr.compiled.upper
-    q = np.clip(np.asarray(q0, dtype=float).copy(), lo, hi)
+    q = into_limits(akr, q0)
     mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
     tight = _tight(goal, settings.goal_margin)
     avoiding = False
@@ -96,6 +96,17 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     if collision_margin is not None and not _clear(akr, q, collision_margin, margins, bool(resting)):
         return q, False
     return q, _converged(akr, q, tight, settings)
+
+
+def into_limits(akr, q) -> np.ndarray:
+    """``q`` within the joint limits: the base's heading turned by whole turns into its
+    limits when they span a full turn (``smmp.actions.heading_window``), every joint clipped."""
+    lo, hi = akr.compiled.lower, akr.compiled.upper
+    q = np.asarray(q, dtype=float).copy()
+    k = akr.base_dof("base_yaw")
+    if k is not None and hi[k] - lo[k] >= 2 * np.pi - 1e-9:
+        q[k] = lo[k] + np.mod(q[k] - lo[k], 2 * np.pi)
+    return np.clip(q, lo, hi)
 
 
 def _clear(akr, q, margin: float, margins: np.ndarray, relaxed: bool) -> bool:

@@ -100,6 +100,9 @@ class MotionProblem:
     # the support its goal rests on. They keep no safety distance (0 instead) and may touch,
     # within smmp.validate.RESTING_TOLERANCE; every other pair keeps the margin
     resting_pairs: tuple[int, ...] = ()
+    # the robot's tucked arm (RobotModel.home), in akr.arm_dofs order: where an initialiser
+    # may fold the arm while the base drives (empty: unknown)
+    arm_home: tuple[float, ...] = ()
 
     @property
     def joint_names(self) -> list[str]:

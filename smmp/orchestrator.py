@@ -133,7 +133,8 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
     """
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free,
+    ref = mp.q_start if ap.reference is None else ap.reference
+    seeder = base_seeder(mp.akr, ref, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free,
                          near=ap.carried_base)
 
     def next_request(q: np.ndarray):
@@ -143,7 +144,7 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
         return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1)[1]
 
     rng = np.random.default_rng([seed, i, depth])
-    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request)
+    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference)
 
 
 ALIKE_BASE_M = 0.25  # goals whose bases are this close ...

@@ -32,6 +32,13 @@ class GoalRequest:
     weights: np.ndarray  # per AKR DoF: cost of travel (docs/reference-setup.md: base [2, 2, 0.5], arm [5, 1, ...])
     deadline: Deadline
     next_request: Optional[Callable[[np.ndarray], Optional["GoalRequest"]]] = None
+    reference: np.ndarray | None = None  # where travel to a goal is measured from (None: the start)
+
+    @property
+    def origin(self) -> np.ndarray:
+        """The configuration a goal's travel is measured from: ``reference``, else the start
+        (smmp.actions.ActionProblem.reference: an empty hand's approach from the tucked arm)."""
+        return self.problem.q_start if self.reference is None else self.reference
 
 
 @dataclass(frozen=True, eq=False)

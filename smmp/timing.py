@@ -36,13 +36,19 @@ from smmp.motion import Trajectory
 ACCEL_RAMP_S = 1.0  # s from rest to the velocity limit, for joints without an acceleration limit
 UNLIMITED = 1e3  # stands in for an infinite limit (a joint without a URDF velocity)
 DEFAULT_DT = 0.01  # s between exported samples (100 Hz)
-DENSIFY = 4  # spline knots per waypoint segment: with 1, a spline bulged 3.6 cm off the door plan's chords; with 4, < 1 cm
+DENSIFY = 8  # spline knots per waypoint segment: with 1, a spline bulged 3.6 cm off the door plan's chords; with 4, < 1 cm, but on a drawer plan 1 mm more off the chain than the validated path's 4.5 mm, past its 5 mm tolerance; with 8, within it
 #: (spline end condition, TOPP-RA grid points per knot interval, fraction of the limits
-#: planned with), tried in order until TOPP-RA succeeds and the samples hold the limits
-#: (they are enforced at grid points only). "not-a-knot" follows the waypoints most closely
-#: and times them best; "clamped" (zero path tangent at the ends) is better conditioned
-#: where the former fails; grids much denser than 20 per knot get badly conditioned.
-ATTEMPTS = tuple((bc, n, f) for bc in ("not-a-knot", "clamped") for n, f in ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8)))
+#: planned with, acceleration constraints interpolated between grid points), tried in order
+#: until TOPP-RA succeeds and the samples hold the limits (they are enforced at grid points
+#: only). "not-a-knot" follows the waypoints most closely and times them best; "clamped"
+#: (zero path tangent at the ends) is better conditioned where the former fails; grids much
+#: denser than 20 per knot get badly conditioned. Last, collocation (constraints at the grid
+#: points only, hence planned with smaller fractions of the limits too): on a drawer pulled
+#: out at a steady rate and on some plain reaches of the tissue_box plans, every
+#: interpolated attempt collapsed to "not controllable" from one degenerate grid point, and
+#: collocation timed them (one within the limits only at 0.7 of them).
+ATTEMPTS = tuple((bc, n, f, True) for bc in ("not-a-knot", "clamped") for n, f in ((10, 0.98), (20, 0.98), (10, 0.9), (5, 0.8))) \
+    + tuple((bc, n, f, False) for bc in ("not-a-knot", "clamped") for n, f in ((10, 0.98), (20, 0.9), (10, 0.7), (10, 0.5)))
 
 
 @dataclass(frozen=True)
@@ -98,12 +104,15 @@ def _finite(limits, n: int, what: str) -> np.ndarray:
     return np.minimum(lim, UNLIMITED)
 
 
-def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float = DEFAULT_DT) -> TimedTrajectory:
+def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float = DEFAULT_DT,
+                      position_limits=None) -> TimedTrajectory:
     """Time-optimal traversal of ``trajectory``'s waypoints within symmetric joint limits.
 
     ``vel_limits`` and ``acc_limits`` hold one positive limit per joint, in the trajectory's
-    joint order (infinite ones are capped at ``UNLIMITED``). Raises :class:`SmmpError` when
-    TOPP-RA finds no parameterisation.
+    joint order (infinite ones are capped at ``UNLIMITED``). With ``position_limits``
+    (lower, upper), the samples are kept within them: the spline through waypoints that sit
+    on a joint limit can bulge past it by a fraction of a millirad. Raises
+    :class:`SmmpError` when TOPP-RA finds no parameterisation.
     """
     import toppra
     import toppra.algorithm as algo
@@ -122,18 +131,19 @@ def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float 
     knots = np.linspace(0.0, len(W) - 1.0, DENSIFY * (len(W) - 1) + 1)  # in waypoint units
     points = interpolate_waypoints(W, knots)
     code = "not tried"
-    for bc_type, per_knot, safety in ATTEMPTS:
+    for bc_type, per_knot, safety, interpolated in ATTEMPTS:
         path = toppra.SplineInterpolator(knots, points, bc_type=bc_type)
+        scheme = constraint.DiscretizationType.Interpolation if interpolated else constraint.DiscretizationType.Collocation
         cons = [constraint.JointVelocityConstraint(np.column_stack([-safety * v, safety * v])),
                 constraint.JointAccelerationConstraint(np.column_stack([-safety * a, safety * a]),
-                                                       discretization_scheme=constraint.DiscretizationType.Interpolation)]
+                                                       discretization_scheme=scheme)]
         grid = np.linspace(0.0, len(W) - 1.0, per_knot * (len(knots) - 1) + 1)
         solver = algo.TOPPRA(cons, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
         timed = solver.compute_trajectory(0.0, 0.0)
         if timed is None:
             code = solver.problem_data.return_code
             continue
-        out = _sample(names, timed, dt, len(W))
+        out = _sample(names, timed, dt, len(W), position_limits)
         # TOPP-RA enforces the limits at grid points; keep a timing that holds them between too
         if np.all(np.abs(out.velocities) <= v * 1.001) and np.all(np.abs(out.accelerations) <= a * 1.001):
             return out
@@ -141,13 +151,16 @@ def time_parameterise(trajectory: Trajectory, vel_limits, acc_limits, dt: float 
     raise SmmpError(f"time parameterisation: TOPP-RA found no feasible timing ({code})")
 
 
-def _sample(names, timed, dt: float, n_waypoints: int) -> TimedTrajectory:
+def _sample(names, timed, dt: float, n_waypoints: int, position_limits=None) -> TimedTrajectory:
     T = float(timed.duration)
     ts = np.append(np.arange(0.0, T, dt), T) if T > 0 else np.array([0.0])
     if len(ts) > 1 and ts[-1] - ts[-2] < 1e-9:
         ts = ts[:-1]
     s = timed._eval_params(ts)[0]  # path positions of the constant-acceleration segments
-    return TimedTrajectory(names, _frozen(ts), _frozen(timed(ts)), _frozen(timed(ts, 1)),
+    q = timed(ts)
+    if position_limits is not None:
+        q = np.clip(q, np.asarray(position_limits[0], dtype=float), np.asarray(position_limits[1], dtype=float))
+    return TimedTrajectory(names, _frozen(ts), _frozen(q), _frozen(timed(ts, 1)),
                            _frozen(timed(ts, 2)), _frozen(np.clip(s, 0.0, n_waypoints - 1.0)))
 
 

@@ -136,10 +136,12 @@ def test_goal_yaw_is_wrapped_towards_the_start_within_the_limits(door):
     akr = place.problem.akr
     q_start, q_goal = np.zeros(akr.nq), np.zeros(akr.nq)
     yaw = akr.base_dofs[2]
-    q_start[yaw], q_goal[yaw] = 1.7, -np.pi + 0.1
-    assert wrap_towards(akr, q_goal, q_start)[yaw] == q_goal[yaw]  # +2 pi would leave [-pi, pi]
-    q_goal[yaw] = -np.pi  # at the lower limit: +2 pi is the upper limit, the same heading
-    assert wrap_towards(akr, q_goal, q_start)[yaw] == pytest.approx(np.pi)
+    lo, hi = akr.compiled.lower[yaw], akr.compiled.upper[yaw]  # a full turn (about the start heading)
+    assert hi - lo == pytest.approx(2 * np.pi)
+    q_start[yaw], q_goal[yaw] = lo + np.pi + 1.7, lo + 0.1
+    assert wrap_towards(akr, q_goal, q_start)[yaw] == q_goal[yaw]  # +2 pi would leave the limits
+    q_goal[yaw] = lo  # at the lower limit: +2 pi is the upper limit, the same heading
+    assert wrap_towards(akr, q_goal, q_start)[yaw] == pytest.approx(hi)
     hinge = akr.compiled.joint_names.index("hinge")
     q_goal[hinge] = 1.5  # a hinge of range [-pi/2, pi/2] has no second value
     assert wrap_towards(akr, q_goal, q_start)[hinge] == 1.5

@@ -148,3 +148,132 @@ def test_aerial_drawer_plans_from_its_pddl_with_the_floating_base_inside_its_env
     W[len(W) // 2, step.problem.akr.base_dof("base_z")] = 2.05 - p.robot.base_height
     check = validate(step.problem, Trajectory(step.trajectory.joint_names, W))
     assert check.failure is Failure.LIMITS and "base_z" in check.reason
+
+
+# -- bedroom_chair_door ---------------------------------------------------------------------
+
+def _hallway_reachable(p, chair_xy) -> bool:
+    """With the door open and the chair at ``chair_xy``, can the base drive from the
+    bedroom's start region to the dresser's front?"""
+    from smmp.actions import base_footprint, base_grid
+    from smmp.world import initial_world, static_geometry
+
+    world = initial_world(p, p.start.center)
+    world.object_joints["bedroom_door"]["hinge"] = p.object("bedroom_door").goals["opened"].joints["hinge"]
+    world.object_poses["chair"] = world.object_poses["chair"].copy()
+    world.object_poses["chair"][:2, 3] = chair_xy
+    grid = base_grid(p, base_footprint(p, static_geometry(p, world)))
+    return grid.reachable(np.asarray(p.start.center[:2]), np.array([2.0, 0.8]))
+
+
+def test_bedroom_chair_blocks_the_doorway_until_it_is_back_at_the_desk():
+    p = load("bedroom_chair_door")
+    chair = p.object("chair")
+    assert (chair.kind, chair.root) == ("rigid", "planar")
+    assert not _hallway_reachable(p, chair.pose[:2, 3])
+    assert _hallway_reachable(p, chair.goals["at_desk"].pose[:2, 3])
+
+
+@pytest.mark.parametrize("name, joint, goal", [("bedroom_door", "hinge", "opened"), ("dresser", "slide", "pulled_out")])
+def test_bedroom_door_and_drawer_move_without_touching_the_walls(name, joint, goal):
+    p = load("bedroom_chair_door")
+    obj = p.object(name)
+    for v in np.linspace(obj.joints[joint], obj.goals[goal].joints[joint], 20):
+        d, other = object_clearance(p, name, {joint: float(v)})
+        assert d > 0.003, f"{name} at {v:.3f}: {other} at {d:.4f} m"
+
+
+def test_bedroom_chair_stands_clear_of_everything_and_its_goal_too():
+    from smmp.kinematics.compile import shape_distance
+
+    p = load("bedroom_chair_door")
+    chair = p.object("chair")
+    d, other = object_clearance(p, "chair")
+    assert d >= 0.05, other
+    goal = chair.goals["at_desk"]
+    poses = chair.link_poses()
+    moved = {n: T.copy() for n, T in poses.items()}
+    for T in moved.values():
+        T[:2, 3] += goal.pose[:2, 3] - chair.pose[:2, 3]
+    gaps = [shape_distance(g.shape, moved[n] @ g.origin, ob.shape, ob.pose)
+            for n, link in chair.tree.links.items() for g in link.geometries for ob in p.scene.obstacles.values()]
+    assert min(gaps) >= 0.1  # at the desk with room to spare (castors 13 cm from its front)
+
+
+def test_bedroom_chair_door_plans_from_its_pddl(planned):
+    from smmp.replay import replay
+    from smmp.world import static_geometry
+
+    result = planned_ok(planned, "bedroom_chair_door")
+    assert result["actions"] == ["pick-akr(chair, backrest)", "place-akr(chair, at_desk)",
+                                 "pick-akr(bedroom_door, door_handle)", "place-akr(bedroom_door, opened)",
+                                 "pick-akr(dresser, drawer_handle)", "place-akr(dresser, pulled_out)"]
+    p = load("bedroom_chair_door")
+    steps = replay(p, result)
+    placed = steps[2].world.object_poses["chair"]  # where the chair was left, before the door
+    start = p.object("chair").pose
+    assert placed[2, 3] == pytest.approx(start[2, 3], abs=5e-3)  # rolled: height, roll and pitch kept
+    assert placed[:3, 2] == pytest.approx(start[:3, 2], abs=5e-3)
+    assert np.linalg.norm(placed[:2, 3] - p.object("chair").goals["at_desk"].pose[:2, 3]) <= 0.05
+    for step in steps[2:]:  # an obstacle where it was left, for every later action
+        statics = {n: T for n, _, T in static_geometry(p, step.world)}
+        seat = p.object("chair").tree.links["base"].geometries[2]
+        assert statics["chair/base/2"] == pytest.approx(placed @ seat.origin)
+        assert "chair/base/2" in step.compiled.static_names
+
+
+# -- tissue_box -----------------------------------------------------------------------------
+
+def test_tissue_box_task_plan_has_14_actions_in_the_right_order():
+    """The task planner, not the scene, orders it: the empty box leaves the tea table before
+    the new one arrives, the lid opens before the empty box goes in, the wardrobe opens
+    before its drawer and closes after it, and the hand is free for every door and drawer."""
+    actions = [str(a) for a in Planner("tissue_box").task_plan().actions]
+    assert len(actions) == 14
+    pos = {a: i for i, a in enumerate(actions)}
+    opened, shut = pos["place-akr(closet_door, closet_open)"], pos["place-akr(closet_door, closet_shut)"]
+    pulled, pushed = pos["place-akr(closet_drawer, drawer_out)"], pos["place-akr(closet_drawer, drawer_in)"]
+    assert opened < pulled < pos["pick-akr(new_box, top)"] < pushed < shut
+    assert pos["pick-akr(old_box, top)"] < pos["place-akr(new_box, on_tea_table)"]
+    assert pos["place-akr(trash_can, lid_up)"] < pos["place-akr(old_box, in_bin)"]
+    for i, a in enumerate(actions):  # every pick is followed by the place of the same object
+        if a.startswith("pick-akr"):
+            assert actions[i + 1].startswith("place-akr") and actions[i + 1].split("(")[1].split(",")[0] == \
+                a.split("(")[1].split(",")[0]
+
+
+def test_tissue_box_wardrobe_door_drawer_and_lid_move_without_touching_anything():
+    p = load("tissue_box")
+    for name, joint, goal in (("closet_door", "door_hinge", "closet_open"), ("closet_drawer", "drawer_slide", "drawer_out"),
+                              ("trash_can", "lid_hinge", "lid_up")):
+        obj = p.object(name)
+        for v in np.linspace(obj.joints[joint], obj.goals[goal].joints[joint], 20):
+            d, other = object_clearance(p, name, {joint: float(v)})
+            assert d > 0.003, f"{name} at {v:.3f}: {other} at {d:.4f} m"
+
+
+def test_tissue_box_new_box_rides_out_with_the_drawer():
+    """The box lies on the drawer's floor: pulling the drawer out takes it along (the world
+    update moves free objects resting on a moved part), so the pick finds it outside."""
+    from smmp.actions import apply_action, build_action_problem
+    from smmp.binding import Action
+
+    p = load("tissue_box")
+    planner = Planner(p)
+    world = planner.initial_world(start=p.start.center)
+    world.object_joints["closet_door"]["door_hinge"] = 1.7  # opened (the state is what matters here)
+    pick = build_action_problem(p, world, Action("pick-akr", "closet_drawer", "handle"), planner.settings)
+    world = apply_action(p, world, pick, pick.problem.q_start)  # holding the handle (attachment only)
+    place = build_action_problem(p, world, Action("place-akr", "closet_drawer", "drawer_out"), planner.settings)
+    q = place.problem.q_start.copy()
+    q[place.problem.akr.joint_names.index("drawer_slide")] = 0.22
+    after = apply_action(p, world, place, q)
+    moved = after.object_poses["new_box"][:3, 3] - world.object_poses["new_box"][:3, 3]
+    assert moved == pytest.approx([0.0, -0.22, 0.0], abs=1e-6)  # the drawer slides along -y
+    assert after.object_poses["old_box"] == pytest.approx(world.object_poses["old_box"])  # not in the drawer
+
+
+@pytest.mark.slow
+def test_tissue_box_plans_from_its_pddl(planned):
+    result = planned_ok(planned, "tissue_box")
+    assert len(result["actions"]) == 14

@@ -152,8 +152,9 @@ def test_obstacles_stand_between_start_stick_and_target(seed):
     scene 2: a small block on each of them; scene 3: the large block across the first one."""
     p1, p2, p3 = (load(name) for name in SCENES)
     s, pick, place = _straight_legs(p1, seed)
-    # (the place goal may stand on the far side of the target's own post)
-    assert _blocked_by(p1, s, pick) <= {"stick_stand"} and _blocked_by(p1, pick, place) <= {"stick_stand", "target_cube"}
+    # (the place goal may stand on the far side of the target's own post and cube)
+    target = {"stick_stand", "target_post", "target_cube"}
+    assert _blocked_by(p1, s, pick) <= {"stick_stand"} and _blocked_by(p1, pick, place) <= target
     s, pick, place = _straight_legs(p2, seed)
     assert "block_a" in _blocked_by(p2, s, pick) and "block_b" in _blocked_by(p2, pick, place)
     s, pick, _ = _straight_legs(p3, seed)

@@ -19,22 +19,38 @@ from __future__ import annotations
 
 import numpy as np
 
-from smmp.basegrid import astar, resample_path, yaw_schedule
+from smmp.basegrid import astar, path_length, resample_path, yaw_schedule
 from smmp.motion import InitialGuess, MotionProblem, MotionQuery
 
 from smmp_initialisers.initialisers import linear
 
 
 YAW_JOINT = "base_yaw"
+TUCK_FOLD = 0.25  # share of the waypoints the arm takes to fold (and, at the end, to unfold)
+
+
+def tucked_arm(problem: MotionProblem, q_goal: np.ndarray, waypoints: int, fold: float) -> np.ndarray | None:
+    """(T, arm) arm values that fold from the start to the robot's tucked pose over the
+    first ``fold`` of the waypoints, stay tucked, and unfold onto the goal over the last
+    ``fold``; None without a known tucked pose."""
+    if not problem.arm_home:
+        return None
+    arm = np.asarray(problem.akr.arm_dofs)
+    a, h, b = np.asarray(problem.q_start)[arm], np.asarray(problem.arm_home), np.asarray(q_goal)[arm]
+    u = np.linspace(0.0, 1.0, waypoints)[:, None]
+    out = np.where(u < fold, a + (u / fold) * (h - a), h + 0.0 * u)
+    late = u > 1.0 - fold
+    return np.where(late, h + ((u - (1.0 - fold)) / fold) * (b - h), out)
 
 
 class AStarInitialiser:
     def __init__(self, snap_radius: float = 0.45, shortcut: bool = True, max_yaw_step: float = 0.5,
-                 free_turning: bool = False):
+                 free_turning: bool = False, tuck_distance: float = 0.0):
         self.snap_radius = snap_radius
         self.shortcut = shortcut
         self.max_yaw_step = max_yaw_step
         self.free_turning = free_turning
+        self.tuck_distance = tuck_distance
 
     def initial_trajectory(self, problem: MotionProblem, query: MotionQuery, waypoints: int) -> InitialGuess:
         W = linear(problem.q_start, query.q_goal, waypoints)
@@ -48,6 +64,10 @@ class AStarInitialiser:
         if path is None:
             return InitialGuess(W, "astar: no base path on the grid; interpolated")
         W[:, [bx, by]] = resample_path(path.points, waypoints)
+        if self.tuck_distance > 0 and akr.obj is None and path_length(path.points) >= self.tuck_distance:
+            arm = tucked_arm(problem, query.q_goal, waypoints, TUCK_FOLD)
+            if arm is not None:  # the hand carries nothing: drive with the arm folded
+                W[:, np.asarray(akr.arm_dofs)] = arm
         names = akr.compiled.joint_names
         if not self.free_turning or YAW_JOINT not in names or problem.scene.footprint is None:
             return InitialGuess(W)

@@ -18,5 +18,8 @@ def smmp_initialisers():
             Param("max_yaw_step", "float", 0.5, "largest heading change between waypoints (rad) of the yaw schedule", min=0, max=6.3, min_open=True),
             Param("free_turning", "bool", False,
                   "turn the base only where its box footprint stays clear (else: yaw interpolated linearly)"),
+            Param("tuck_distance", "float", 0.0,
+                  "an empty hand whose base path is at least this long (m) folds the arm to the robot's "
+                  "tucked pose while driving (0: never)", min=0, max=1000.0),
         ), summary="base x, y along an A* path on the occupancy grid, yaw where the base box fits; arm, object interpolated"),
     ]

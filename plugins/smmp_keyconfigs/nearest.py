@@ -25,7 +25,7 @@ class NearestGoal:
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         found, report = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin,
                                         self.base_clearance)
-        q0 = request.problem.q_start
+        q0 = request.origin
         costs = [weighted_distance(q0, q, request.weights) for q in found]
         return GoalSelection(tuple(found[k] for k in np.argsort(costs, kind="stable")), {"sampling": report.describe()},
                              why_none="" if found else report.describe())

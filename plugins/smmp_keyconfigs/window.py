@@ -6,10 +6,17 @@ base pose (x, y, yaw; the member nearest each centroid represents it), keep the 
 key configurations whose consecutive bases the A* map connects, and return the current
 action's configuration of the chain of least weighted squared travel of base and arm.
 
-As in the paper, each look-ahead action's configurations are sampled once (here in the
-world reached through the first key configuration of the previous action), not once per
-branch: the grasp is the same in every branch, so the sets differ little, and sampling per
-branch would multiply the cost by the number of branches.
+Each look-ahead action's configurations are pooled from every branch: for each key
+configuration of the previous action, a share of the candidates is sampled in the world
+that configuration leads to (``next_request(q)``), and the pooled set is down-sampled as
+usual. We first sampled in one branch only (the first key configuration's world), as
+the paper describes; but the next action's IK seeds depend on where this one leaves the
+robot (a door's opening is seeded around the base carried along with the handle), so
+one branch's samples judged every other branch by the wrong continuations. Each branch
+samples ``candidates`` / branches goals, with at least ``max_tries // 4`` tries, so the
+look-ahead costs about one layer more than before. Travel between consecutive key
+configurations turns the heading the short way (each action's heading limits are a full
+turn centred on its start: ``smmp.actions.heading_window``).
 """
 
 from __future__ import annotations
@@ -19,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
-from smmp.ik import GoalSampling
+from smmp.ik import GoalSampling, into_limits
 from smmp.refine import GoalRequest, GoalSelection, candidate_goals
 
 
@@ -28,6 +35,8 @@ def downsample(configs: list[np.ndarray], base_dofs, k: int, rng: np.random.Gene
     if len(configs) <= k:
         return list(configs)
     X = np.array([q[base_dofs] for q in configs])
+    if len(np.unique(X, axis=0)) <= k:  # k-means++ cannot seed more centroids than distinct points
+        return [configs[i] for i in np.unique(X, axis=0, return_index=True)[1]]
     centroids, labels = kmeans2(X, k, minit="++", seed=rng)
     reps = []
     for c in range(k):
@@ -45,10 +54,17 @@ def _robot_part(request: GoalRequest, q: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def travel(req_a: GoalRequest, qa: np.ndarray, req_b: GoalRequest, qb: np.ndarray) -> float:
-    """Paper's KCS cost between consecutive key configurations: ||W (q_a - q_b)||^2."""
+    """Paper's KCS cost between consecutive key configurations: ||W (q_a - q_b)||^2, the
+    base's heading turned the short way (each action's heading limits are a full turn
+    centred on where it starts: smmp.actions.heading_window)."""
     a, w = _robot_part(req_a, qa)
     b, _ = _robot_part(req_b, qb)
-    return float(np.sum((w * (a - b)) ** 2))
+    d = a - b
+    yaw = req_a.problem.akr.base_dof("base_yaw")
+    if yaw is not None:
+        k = list(req_a.problem.akr.base_dofs).index(yaw)
+        d[k] = (d[k] + np.pi) % (2 * np.pi) - np.pi
+    return float(np.sum((w * d) ** 2))
 
 
 @dataclass
@@ -65,6 +81,25 @@ class WindowRefiner:
                                         self.base_clearance)
         return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng), report
 
+    def _pooled_layer(self, prev_req: GoalRequest, prev: list[np.ndarray]):
+        """The next action's key configurations, pooled from the worlds of every one of
+        ``prev`` (its request in the first of them, for the chain's bookkeeping)."""
+        share = max(2, -(-self.candidates // len(prev)))
+        tries = max(share, self.max_tries // len(prev), self.max_tries // 4)
+        first, pooled = None, []
+        for q in prev:
+            if prev_req.deadline.expired():
+                break
+            nxt = prev_req.next_request(q)
+            if nxt is None:
+                return None, []
+            first = first or nxt
+            found, _ = candidate_goals(nxt, share, tries, self.collision_margin, self.base_clearance)
+            pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
+        if first is None:
+            return None, []
+        return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng)
+
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         first, report = self._layer(request)
         layers = [(request, first)]
@@ -74,15 +109,14 @@ class WindowRefiner:
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():
                 break
-            nxt = prev_req.next_request(prev[0])
+            nxt, configs = self._pooled_layer(prev_req, prev)
             if nxt is None:
                 break
-            configs, _ = self._layer(nxt)
             if not configs:
                 break  # nothing to learn from further ahead
             layers.append((nxt, configs))
         # dynamic programming over the layers: cost of the best feasible chain ending at each config
-        start = request.problem.q_start
+        start = request.origin
         cost = [travel(request, start, request, q) for q in layers[0][1]]
         back: list[list[int]] = []
         for (req_a, qa_list), (req_b, qb_list) in zip(layers, layers[1:]):

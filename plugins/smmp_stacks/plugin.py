@@ -17,6 +17,9 @@ AKR_TRAJOPT: dict = {"waypoints": 30, "collision_slots": 4, "segment_samples": 0
 #: refiner: look one action ahead (the paper used l = 3 in simulation; our door and drawer
 #: tasks have two actions). Raising the goals' clearance (collision_margin 0.035) did not help.
 AKR_REFINER: dict = {"window": 1}
+#: initialiser: an empty hand whose base drives 1 m or more folds the arm while it drives
+#: (measured on the long-horizon scenes, docs/benchmarks.md#long-horizon-scenarios)
+AKR_INITIALISER: dict = {"tuck_distance": 1.0}
 
 
 @hookimpl
@@ -24,6 +27,6 @@ def smmp_methods():
     return [Method("akr", {
         "task_planner": Choice("fast-downward"),
         "refiner": Choice("window", dict(AKR_REFINER)),
-        "initialiser": Choice("astar"),
+        "initialiser": Choice("astar", dict(AKR_INITIALISER)),
         "motion_backend": Choice("trajopt", dict(AKR_TRAJOPT)),
     }, summary="SMMP+TO: AKR, Fast Downward, plan refinement (look-ahead), A* warm start, trajectory optimisation")]

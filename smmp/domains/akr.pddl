@@ -45,8 +45,10 @@
     (occupied ?s - state)
     (reachable ?s - state)                  ; the gripper can reach ?s
     (tip-reachable ?s - state)              ; only a held tool's tip reaches ?s
-    (inside ?s - state ?c - item)           ; ?s is inside container ?c ...
-    (opening ?s - state))                   ; ... and becomes reachable when ?c is put in ?s
+    (inside ?s - state ?c - item)           ; ?s is inside (or behind) ?c: a drawer's inside,
+                                            ; a drawer inside a closet, a door behind a chair ...
+    (opening ?s - state))                   ; ... and becomes reachable when ?c is put in ?s,
+                                            ; unreachable when ?c is put in any other state
 
   (:action goto-akr
     :parameters (?r - akr ?from ?to - config)
