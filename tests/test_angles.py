@@ -36,3 +36,33 @@ def test_a_start_yaw_of_pi_as_users_write_it_is_inside_the_yaw_limits():
     assert np.all(q0 >= c.lower) and np.all(q0 <= c.upper)
     verdict = Planner.validate(ap, Trajectory(c.joint_names, np.repeat(q0[None], 3, axis=0)))
     assert verdict.failure is Failure.GOAL  # not LIMITS: the stationary trajectory only misses the goal
+
+
+def test_ik_turns_the_heading_across_the_edge_of_its_full_turn_window():
+    """Each action's yaw limits are a full turn centred on its start heading. A goal heading
+    just past the window's edge is the same heading as one just inside its other edge: IK
+    from a seed at the near edge must wrap round to it, as the base can, not stop at the
+    edge (a place behind the robot found no goal at all while IK clipped the heading)."""
+    from smmp.ik import base_seeder, sample_goal_configurations, solve_ik
+    from smmp.goals import goal_reached
+
+    planner = Planner("kitchen_drawer")
+    ap = planner.action_problem(0, start=(0.5, 0.3, 0.0))
+    akr, goal = ap.problem.akr, ap.problem.goal
+    seeder = base_seeder(akr, ap.problem.q_start, ap.target_xy, ap.seed_reach, ap.fixed)
+    found, _ = sample_goal_configurations(akr, goal, seeder, np.random.default_rng(0), max_solutions=1, max_tries=300)
+    yaw = akr.base_dof("base_yaw")
+    q_goal = found[0]
+    # start facing so that q_goal's heading lies 0.1 rad past the window's upper edge
+    start_yaw = angles.wrap(q_goal[yaw] - math.pi - 0.1)
+    ap2 = planner.action_problem(0, start=(0.5, 0.3, start_yaw))
+    akr2 = ap2.problem.akr
+    lo, hi = akr2.compiled.lower[yaw], akr2.compiled.upper[yaw]
+    seed = q_goal.copy()
+    seed[yaw] = hi - 0.1  # 0.2 rad short of the goal heading, on the near side of the edge
+    only_heading = np.zeros(len(seed), bool)
+    only_heading[yaw] = True  # the rest is at the goal: the heading alone has to get there
+    q, ok = solve_ik(akr2, goal, seed, active=only_heading)
+    assert ok and goal_reached(akr2, q, goal)
+    assert lo <= q[yaw] <= hi
+    assert math.isclose(math.cos(q[yaw] - q_goal[yaw]), 1.0, abs_tol=1e-3)

@@ -1,14 +1,13 @@
 """household_serve_clean (the paper's 18-action serve-and-clean task): its geometry says
 what its README says, and it plans end to end from its PDDL.
 
-The end-to-end plan takes about 30 s here (18 actions), so it runs only with
-``SMMP_LONG_TESTS=1`` (docs/contributing.md); the geometry tests always run.
+The end-to-end plan takes about 30 s here (18 actions): it is marked ``slow``
+(``-m "not slow"`` leaves it out, docs/contributing.md).
 """
 
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 import pytest
@@ -22,7 +21,6 @@ from smmp.kinematics.compile import compile_tree
 from smmp.problem import load_problem
 from smmp.world import initial_world, static_geometry
 
-LONG = os.environ.get("SMMP_LONG_TESTS") == "1"
 NAME = "household_serve_clean"
 
 
@@ -99,7 +97,7 @@ def test_the_task_planner_puts_the_drink_down_because_the_doors_are_in_each_othe
     assert ("place-akr", ("robot", "drink", "on_kitchen_table")) not in res.actions
 
 
-@pytest.mark.skipif(not LONG, reason="18-action plan, about 30 s: set SMMP_LONG_TESTS=1")
+@pytest.mark.slow
 def test_household_serve_clean_plans_the_papers_18_actions_from_its_pddl(planned):
     result = json.loads(planned(NAME).read_text())
     assert result["success"], result["failure_reason"]
