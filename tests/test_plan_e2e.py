@@ -65,7 +65,8 @@ def test_compare_keeps_trials_on_disk_and_resumes(tmp_path):
     # the table says what budget its numbers had, and how to run at the paper's
     assert "1 seeded start(s) per problem, 10 s per action for every method" in stdout
     assert (out / "summary.md").read_text().startswith("1 seeded start(s) per problem, 10 s per action")
-    assert stdout.rstrip().endswith("smmp compare --trials 50 --time-budget 300 --out results/compare-paper")
+    assert stdout.rstrip().endswith("smmp compare --problems door_corridor --methods akr --trials 50 --time-budget 300 "
+                                    "--out results/compare-paper")
     status, stdout2, stderr2 = run_cli(*argv)  # nothing left to run
     assert status == 0 and "resuming: 1 trials already" in stderr2
     assert len((out / "trials.jsonl").read_text().splitlines()) == 1

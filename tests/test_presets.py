@@ -45,3 +45,6 @@ def test_compare_with_the_preset_writes_cumulative_success_per_setting_and_step(
     assert all(0.0 <= float(ln["cumulative_success_pct"]) <= 100.0 for ln in lines)
     assert (out / "cumulative_success.png").exists()
     assert stdout.count("| kitchen_drawer |") == 5
+    # the run ends with itself at the paper's budget, the preset's trial count kept
+    assert stdout.rstrip().endswith("smmp compare --preset ablation --problems kitchen_drawer --trials 30 "
+                                    "--time-budget 300 --out results/ablation-paper")

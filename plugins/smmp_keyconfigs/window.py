@@ -24,6 +24,7 @@ turn centred on its start: ``smmp.actions.heading_window``).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +41,9 @@ def downsample(configs: list[np.ndarray], base_dofs, k: int, rng: np.random.Gene
     X = np.array([q[base_dofs] for q in configs])
     if len(np.unique(X, axis=0)) <= k:  # k-means++ cannot seed more centroids than distinct points
         return [configs[i] for i in np.unique(X, axis=0, return_index=True)[1]]
-    centroids, labels = kmeans2(X, k, minit="++", seed=rng)
+    with warnings.catch_warnings():  # an empty cluster is expected (duplicate bases): skipped below
+        warnings.filterwarnings("ignore", "One of the clusters is empty", UserWarning)
+        centroids, labels = kmeans2(X, k, minit="++", seed=rng)
     reps = []
     for c in range(k):
         members = np.nonzero(labels == c)[0]

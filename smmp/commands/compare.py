@@ -22,6 +22,7 @@ DEFAULT_TRIALS = 5
 # with the paper-scale command (PAPER_SCALE).
 DEFAULT_BUDGET_S = 10.0
 PAPER_SCALE = "smmp compare --trials 50 --time-budget 300 --out results/compare-paper"
+PAPER_BUDGET_S = 300.0  # s per action (paper, "Comparisons with Baselines")
 DEFAULT_JOBS = os.cpu_count() or 1  # trials are single-threaded: one per core
 
 
@@ -172,6 +173,7 @@ def run(args) -> int:
 
     registry = default_registry()
     preset = registry.preset(args.preset, "--preset") if args.preset else None
+    at_scale = paper_scale_command(args, preset)  # from the selection as given, before defaults
     if args.trials is None:
         args.trials = preset.trials if preset else DEFAULT_TRIALS
     if args.problems is None:
@@ -252,6 +254,24 @@ def run(args) -> int:
     print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, cumulative_success.csv, "
           f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
           + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
-    if settings.time_budget < 300:
-        print(f"at the paper's scale (300 s per action, 50 starts; hours on 2 cores): {PAPER_SCALE}")
+    if settings.time_budget < PAPER_BUDGET_S:
+        print(f"at the paper's scale (300 s per action; hours on 2 cores): {at_scale}")
     return 0
+
+
+def paper_scale_command(args, preset) -> str:
+    """This run's selection (problems, methods, stack files, preset) at the paper's budget:
+    the default comparison's 50 starts (:data:`PAPER_SCALE`), or the preset's own trial count."""
+    if not (preset or args.problems or args.methods or args.stack):
+        return PAPER_SCALE
+    parts = ["smmp compare"]
+    if preset:
+        parts.append(f"--preset {preset.name}")
+    if args.problems:
+        parts.append(f"--problems {args.problems}")
+    if args.methods:
+        parts.append(f"--methods {args.methods}")
+    parts += [f"--stack {f}" for f in args.stack]
+    trials = preset.trials if preset else 50
+    parts.append(f"--trials {trials} --time-budget {PAPER_BUDGET_S:g} --out results/{preset.name if preset else 'compare'}-paper")
+    return " ".join(parts)
