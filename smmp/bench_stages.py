@@ -7,8 +7,8 @@ Two parts, printed separately:
 
 * **start-up** (once, in fresh child processes): the bare interpreter (``python -c pass``),
   importing smmp with every plugin registered, loading the first problem, and its first
-  task plan (the search itself; later plans of the same content come from the process
-  cache, :func:`smmp.taskplan.solve_cached`);
+  task plan (the search itself: the child runs without ``$SMMP_TASK_PLAN_CACHE``; later
+  plans of the same content come from the process cache, :func:`smmp.taskplan.solve_cached`);
 * **per trial** (this process, seeds ``0..N-1``, one :class:`smmp.Planner` per trial as
   ``smmp compare`` makes): task plan, building the action problems, goal selection
   (refine), motion, validation — the orchestrator's own per-action timings summed over a
@@ -60,7 +60,11 @@ def startup(problem: str, method: str) -> dict:
     """Start-up costs measured in fresh child processes (see the module docstring)."""
     interpreter = _wall([sys.executable, "-c", "pass"])
     t0 = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", _CHILD, problem, method], check=True, capture_output=True, text=True)
+    from smmp.taskplan import CACHE_DIR_ENV
+
+    env = {k: v for k, v in os.environ.items() if k != CACHE_DIR_ENV}  # the first search, not a cached plan
+    out = subprocess.run([sys.executable, "-c", _CHILD, problem, method], check=True, capture_output=True, text=True,
+                         env=env)
     child_wall = time.perf_counter() - t0
     parts = json.loads(out.stdout.strip().splitlines()[-1])
     return {"interpreter_s": interpreter, **parts, "child_wall_s": child_wall}

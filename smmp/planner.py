@@ -94,7 +94,8 @@ class Planner:
     def task_plan(self) -> TaskPlan:
         """The folder's pinned actions, else the stack's task planner on its problem.pddl
         with the bundled AKR domain, bound to the scene (computed once per planner; the
-        search itself once per content in the process, ``smmp.taskplan.solve_cached``)."""
+        search itself once per content in the process, or across processes with
+        ``$SMMP_TASK_PLAN_CACHE``: ``smmp.taskplan.solve_cached``)."""
         if self._task_plan is None:
             self._task_plan = self._make_task_plan()
         return self._task_plan
@@ -111,7 +112,7 @@ class Planner:
         t0 = time.perf_counter()
         result, cached = solve_cached(self.component("task_planner"), choice.params, domain_path("akr"), problem.pddl)
         elapsed = time.perf_counter() - t0
-        record = {"source": "task_planner", "planner": choice.name, "time_s": elapsed, "cached": cached,
+        record = {"source": "task_planner", "planner": choice.name, "time_s": elapsed, "cached": cached,  # "", "memory", "disk"
                   "status": result.status, "plan": result.plan_lines(), "search_time_s": result.search_time,
                   "expanded": result.expanded, "generated": result.generated}
         if not result.solved:

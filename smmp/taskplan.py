@@ -154,6 +154,10 @@ def domain_path(name: str) -> Path:
 # -- identical inputs, one search ---------------------------------------------------------
 
 _CACHE: dict[str, TaskPlanResult] = {}
+#: environment variable naming a folder where solved task plans are kept across processes
+#: (one JSON file per :func:`plan_key`); unset, plans are cached in the process only
+CACHE_DIR_ENV = "SMMP_TASK_PLAN_CACHE"
+_DISK_FORMAT = 1  # of a cache file; a file of another format is a miss
 
 
 def plan_key(domain_path: str | Path, problem_path: str | Path, planner: str, params: Any) -> str:
@@ -168,16 +172,60 @@ def plan_key(domain_path: str | Path, problem_path: str | Path, planner: str, pa
     return h.hexdigest()
 
 
+def _disk_cache() -> Path | None:
+    import os
+
+    folder = os.environ.get(CACHE_DIR_ENV, "").strip()
+    return Path(folder).expanduser() if folder else None
+
+
+def _load(folder: Path, key: str) -> TaskPlanResult | None:
+    """The solved plan kept under ``key``, or None: no file, or one that is unreadable, of
+    another format or not a solved plan (a damaged cache entry is a miss, never an error)."""
+    import json
+
+    try:
+        data = json.loads((folder / f"{key}.json").read_text())
+        if data.get("format") != _DISK_FORMAT or data.get("key") != key:
+            return None
+        result = TaskPlanResult.from_dict(data["result"])
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+    return result if result.solved and result.actions else None
+
+
+def _store(folder: Path, key: str, result: TaskPlanResult) -> None:
+    import json
+
+    from smmp.outputs import write_atomic
+
+    try:
+        write_atomic(folder / f"{key}.json", json.dumps({"format": _DISK_FORMAT, "key": key,
+                                                         "result": result.to_dict()}, indent=1))
+    except OSError as exc:
+        raise SmmpError(f"{CACHE_DIR_ENV}={folder}: cannot write the task-plan cache: {exc.strerror or exc}") from None
+
+
 def solve_cached(planner: TaskPlanner, params: Any, domain_path: str | Path, problem_path: str | Path,
-                 timeout: float | None = None) -> tuple[TaskPlanResult, bool]:
-    """``planner.solve`` once per content (:func:`plan_key`) in this process; returns the
-    result and whether it came from the cache. Only solved results are kept: a timeout may
-    go otherwise next time. The same PDDL gives the same plan, so a benchmark's trials (and
-    a worker's) search once; the plan is still bound to the scene on every use."""
+                 timeout: float | None = None) -> tuple[TaskPlanResult, str]:
+    """``planner.solve`` once per content (:func:`plan_key`): in this process and, when
+    ``$SMMP_TASK_PLAN_CACHE`` names a folder, across processes. Returns the result and where
+    it came from: ``"memory"``, ``"disk"`` or ``""`` (searched now). Only solved results are
+    kept: a timeout may go otherwise next time. The same PDDL gives the same plan, so a
+    benchmark's trials (and a worker's) search once; the plan is still bound to the scene
+    (objects, grasps, goals checked) on every use."""
     key = plan_key(domain_path, problem_path, planner.name, params)
     if key in _CACHE:
-        return _CACHE[key], True
+        return _CACHE[key], "memory"
+    folder = _disk_cache()
+    if folder is not None:
+        kept = _load(folder, key)
+        if kept is not None:
+            _CACHE[key] = kept
+            return kept, "disk"
     result = planner.solve(domain_path, problem_path, timeout=timeout)
     if result.solved:
         _CACHE[key] = result
-    return result, False
+        if folder is not None:
+            _store(folder, key, result)
+    return result, ""
