@@ -43,7 +43,11 @@ class PlanningSettings:
     time_budget: float = 30.0  # per action, seconds
     contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
     goal_tries: int = 2  # goal configurations tried per visit of an action, best first (paper: retries per action)
-    backtracks: int = 2  # times per plan a failed action may send the previous one to its next goal
+    # times per plan a failed action may send the previous one to its next goal: 2 stopped
+    # plans with most of their budget left (mirrored door_corridor: 3/10 with 2, 7/10 with 8
+    # and fresh samples when the ranked goals are spent, docs/benchmarks.md); the plan's
+    # time budget bounds the rest
+    backtracks: int = 8
 
 
 def _ee_rigid_group(tree, ee_link: str) -> list[str]:

@@ -131,12 +131,14 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
 
 
 def action_request(problem, actions: Sequence[Action], i: int, world: WorldState, seed: int,
-                   settings: PlanningSettings, deadline: Deadline, depth: int = 0):
+                   settings: PlanningSettings, deadline: Deadline, depth: int = 0, draw: int = 0):
     """The action problem of action ``i`` in ``world`` and the refiner's request for it.
 
     ``request.next_request(q)`` builds (lazily) the request of action ``i + 1`` in the world
     that ending action ``i`` at ``q`` leads to; look-ahead requests draw their own seeded
     random numbers, so looking ahead never changes what the current action samples.
+    ``draw`` > 0 asks for a fresh, differently seeded sample of the same action (for a
+    backtrack that finds every goal of the earlier samples spent).
     """
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
@@ -148,12 +150,13 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
         if i + 1 >= len(actions):
             return None
         after = apply_action(problem, world, ap, q)
-        return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1)[1]
+        return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1, draw)[1]
 
-    rng = np.random.default_rng([seed, i, depth])
+    rng = np.random.default_rng([seed, i, depth] + ([draw] if draw else []))
     return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference)
 
 
+FRESH_DRAWS = 5  # fresh samples one backtrack may draw (a refiner may keep finding goals like the failed ones)
 ALIKE_BASE_M = 0.25  # goals whose bases are this close ...
 ALIKE_YAW_RAD = 0.5  # ... and this alike in heading count as the same choice
 
@@ -242,10 +245,14 @@ def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str, tuple
 def plan_actions(problem, components: "Components", actions: Sequence[Action], world: WorldState, seed: int,
                  settings: PlanningSettings, progress: Callable[[str], None] | None = None) -> list[StepRecord]:
     """Plan the actions in order. When an action's motion fails, its next-ranked goals are
-    tried (``settings.goal_tries`` in all); when none works, the previous action is
-    re-planned to its next goal (at most ``settings.backtracks`` times per plan). Every
-    attempt gets at most ``settings.time_budget`` seconds, and all attempts together at most
-    that per action of the plan."""
+    tried (``settings.goal_tries`` per visit); when none works, the previous action is
+    re-planned to its next goal unlike every goal of it that led to a failure here — sampled
+    afresh when the ranked ones are spent; an action that cannot send the plan back (the
+    first, or the previous has no goal left) goes on with its own next goals, sampled afresh
+    likewise. Each of these backtracks counts, at most ``settings.backtracks`` per plan; an
+    action whose refiner raised or found no goal ends the plan. Every attempt gets at most
+    ``settings.time_budget`` seconds, and all attempts together at most that per action of
+    the plan."""
     refiner, initialiser, backend = components.refiner, components.initialiser, components.motion_backend
     deadline = Deadline(settings.time_budget * max(1, len(actions)))
     worlds = [world]
@@ -254,9 +261,30 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     refine_info: dict[int, dict] = {}
     spent: dict[int, dict] = {}  # action index -> accumulated timings of every attempt
     fell_back: dict[int, list[str]] = {}  # action index -> fallbacks reported in every attempt
+    led_to_failure: dict[int, list[np.ndarray]] = {}  # action index -> its goals the next action failed from
+    draws: dict[int, int] = {}  # action index -> fresh samples drawn for it by backtracking
     backtracks = 0
     say = progress or (lambda msg: None)
     n = len(actions)
+
+    def untried(k: int, goals: list, akr) -> list:
+        return [q for q in goals if not any(_alike(q, f, akr) for f in led_to_failure.get(k, ()))]
+
+    def refill(k: int, akr) -> str:
+        """Fresh goals of action ``k`` when its ranked ones are spent (while the budget lasts)."""
+        said = ""
+        for _ in range(FRESH_DRAWS):
+            if pending[k] or deadline.expired():
+                break
+            draws[k] = draws.get(k, 0) + 1
+            t0 = time.perf_counter()
+            budget = Deadline(min(settings.time_budget, deadline.remaining()))
+            _, request = action_request(problem, actions, k, worlds[k], seed, settings, budget, draw=draws[k])
+            goals, _, _, _ = _select_goals(refiner, request)
+            spent[k]["refine_s"] += time.perf_counter() - t0
+            pending[k] = untried(k, goals, akr)
+            said = f"sampled afresh (draw {draws[k]}), "
+        return said
     i = 0
     while i < len(actions):
         say(f"[{i + 1}/{n}] {actions[i]} ...")
@@ -306,16 +334,25 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             i += 1
             continue
         if i > 0 and backtracks < settings.backtracks and not deadline.expired():
-            # the previous action ends elsewhere; goals like the one that led here would lead
-            # to the same local minima (the paper's argument for down-sampling), so skip them
-            failed_at = steps[i - 1].trajectory.waypoints[-1]
-            pending[i - 1] = [q for q in pending.get(i - 1, []) if not _alike(q, failed_at, ap.problem.akr)]
+            # the previous action ends elsewhere; goals like those that led to a failure here
+            # would lead to the same local minima (the paper's argument for down-sampling)
+            led_to_failure.setdefault(i - 1, []).append(steps[i - 1].trajectory.waypoints[-1])
+            pending[i - 1] = untried(i - 1, pending.get(i - 1, []), ap.problem.akr)
+            fresh = refill(i - 1, ap.problem.akr)
             if pending[i - 1]:
                 backtracks += 1
                 say(f"  backtrack {backtracks}/{settings.backtracks}: [{i}/{n}] {actions[i - 1]} re-planned to its "
-                    f"next goal ({len(pending[i - 1])} left)")
+                    f"next goal ({fresh}{len(pending[i - 1])} left)")
                 pending.pop(i, None)  # this action is sampled afresh in the new world
                 i -= 1
+                continue
+        if (backtracks < settings.backtracks and step.failure not in (Failure.ERROR, Failure.NO_GOAL)
+                and not deadline.expired()):
+            fresh = refill(i, ap.problem.akr)  # no way back: this action's own next goals
+            if pending[i]:
+                backtracks += 1
+                say(f"  backtrack {backtracks}/{settings.backtracks}: [{i + 1}/{n}] {actions[i]} goes on to its "
+                    f"next goals ({fresh}{len(pending[i])} left)")
                 continue
         break
     return steps

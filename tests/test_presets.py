@@ -13,7 +13,7 @@ def test_the_ablation_preset_holds_the_papers_five_settings():
     registry = default_registry()
     preset = registry.preset("ablation")
     assert list(preset.stacks) == ["non-SMMP", "l=0 w/o DS", "l=2 w/o DS", "l=2 w/ DS", "l=4 w/ DS"]
-    assert preset.problems == ("household_serve_clean",) and preset.settings == {"goal_tries": 5}
+    assert preset.problems == ("household_serve_clean",) and preset.settings == {"goal_tries": 5, "backtracks": 2}
     assert preset.trials >= 30
     refiners = {}
     for name, data in preset.stacks.items():

@@ -61,5 +61,7 @@ def smmp_presets():
             "l=4 w/ DS": _akr_refining(window=4, clusters=ABLATION_CLUSTERS),
         },
         trials=30,
-        settings={"goal_tries": 5},
+        # the paper's 5 retries per action; backtracking (which the paper does not do) fixed
+        # at the 2 per plan the study was measured with, whatever the planner's default
+        settings={"goal_tries": 5, "backtracks": 2},
     )]
