@@ -270,10 +270,18 @@ def run_trial(trial: Trial, stack_spec: dict, settings: PlanningSettings) -> dic
         return failed_trial(trial, text, traceback=tb)
 
 
+def path_segment(name: str) -> str:
+    """``name`` as one folder name: a path separator in it (a preset's ``l=0 w/o DS``) would
+    nest folders, so it is written ``_``; ``.``, ``..`` and the empty name get a ``_`` in front."""
+    segment = name.replace("/", "_").replace("\\", "_")
+    return f"_{segment}" if segment in ("", ".", "..") else segment
+
+
 def _store(out_dir: Path, trial: Trial, result: dict) -> dict:
     result = {**result, "config": dict(trial.config)}
     row = summary_row(result)
-    detail = out_dir / "results" / row["problem"] / row["method"] / f"seed-{row['seed']}.json"
+    detail = (out_dir / "results" / path_segment(row["problem"]) / path_segment(row["method"])
+              / f"seed-{row['seed']}.json")
     write_atomic(detail, json.dumps(result))
     append_row(out_dir / TRIALS_FILE, row)
     return row

@@ -33,7 +33,8 @@ def registry():
 
 def plan(problem, registry, method, params, seed=0, start=DOOR_START):
     stack = stack_from_dict({"method": method, "motion_backend": params}, registry, "test")
-    return Planner(problem, stack=stack, settings=PlanningSettings(time_budget=6.0), registry=registry).plan(
+    settings = PlanningSettings(time_budget=6.0, backtracks=2)  # a failed door ends before its budget
+    return Planner(problem, stack=stack, settings=settings, registry=registry).plan(
         seed=seed, start=start)
 
 
@@ -70,6 +71,8 @@ def test_pick_moves_the_base_first_then_only_the_arm(door_bl1):
 
 
 def test_same_seed_same_trajectories(door, registry, door_bl1):
+    """bl1 fails this door; its plan ends when its backtracks are spent, before the clock
+    would stop it (where the clock stops a plan is not a seeded choice)."""
     again = plan(door, registry, "bl1", FAST)
     assert again.failure_reason == door_bl1.failure_reason
     for a, b in zip(door_bl1.steps, again.steps):

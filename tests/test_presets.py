@@ -44,6 +44,9 @@ def test_compare_with_the_preset_writes_cumulative_success_per_setting_and_step(
     assert [ln["step"] for ln in lines if ln["method"] == "l=2 w/ DS"] == ["1", "2"]
     assert all(0.0 <= float(ln["cumulative_success_pct"]) <= 100.0 for ln in lines)
     assert (out / "cumulative_success.png").exists()
+    # one result folder per setting, its "/" written "_" (not a nested folder)
+    assert {p.name for p in (out / "results" / "kitchen_drawer").iterdir()} == {
+        "non-SMMP", "l=0 w_o DS", "l=2 w_o DS", "l=2 w_ DS", "l=4 w_ DS"}
     assert stdout.count("| kitchen_drawer |") == 5
     # the run ends with itself at the paper's budget, the preset's trial count kept
     assert stdout.rstrip().endswith("smmp compare --preset ablation --problems kitchen_drawer --trials 30 "
