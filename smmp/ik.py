@@ -62,7 +62,9 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     if collision_margin is not None:
         margins = np.full(len(akr.compiled.pair_names), float(collision_margin))
         margins[list(resting)] = 0.0
-    q = into_limits(akr, q0)
+    lo, hi = akr.compiled.lower, akr.compiled.upper
+    heading = _full_turn_heading(akr)
+    q = _into(np.asarray(q0, dtype=float).copy(), heading, lo, hi)
     mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
     tight = _tight(goal, settings.goal_margin)
     avoiding = False
@@ -95,7 +97,7 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
         dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
         dq *= min(1.0, settings.step_limit / max(1e-12, np.max(np.abs(dq))))
         q[mask] += dq
-        q = into_limits(akr, q)  # a full-turn heading wraps round, as the base does; the rest clips
+        _into(q, heading, lo, hi)  # a full-turn heading wraps round, as the base does; the rest clips
     if collision_margin is not None and not _clear(akr, q, collision_margin, margins, bool(resting)):
         return q, False
     return q, _converged(akr, q, tight, settings)
@@ -105,11 +107,22 @@ def into_limits(akr, q) -> np.ndarray:
     """``q`` within the joint limits: the base's heading turned by whole turns into its
     limits when they span a full turn (``smmp.actions.heading_window``), every joint clipped."""
     lo, hi = akr.compiled.lower, akr.compiled.upper
-    q = np.asarray(q, dtype=float).copy()
+    return _into(np.asarray(q, dtype=float).copy(), _full_turn_heading(akr), lo, hi)
+
+
+def _full_turn_heading(akr) -> int | None:
+    """Index of the base heading when its limits span a full turn (it wraps), else None."""
+    lo, hi = akr.compiled.lower, akr.compiled.upper
     k = akr.base_dof("base_yaw")
-    if k is not None and hi[k] - lo[k] >= 2 * np.pi - 1e-9:
-        q[k] = lo[k] + np.mod(q[k] - lo[k], 2 * np.pi)
-    return np.clip(q, lo, hi)
+    return k if k is not None and hi[k] - lo[k] >= 2 * np.pi - 1e-9 else None
+
+
+def _into(q: np.ndarray, heading: int | None, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """:func:`into_limits` in place, the wrapping heading's index found once by the caller."""
+    if heading is not None:
+        q[heading] = lo[heading] + np.mod(q[heading] - lo[heading], 2 * np.pi)
+    np.clip(q, lo, hi, out=q)
+    return q
 
 
 def _clear(akr, q, margin: float, margins: np.ndarray, relaxed: bool) -> bool:
