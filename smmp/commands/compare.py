@@ -19,9 +19,8 @@ DEFAULT_TRIALS = 5
 # Seconds per action unless --time-budget says otherwise: the default comparison is a quick
 # look (every method, door and drawer, in about 2 minutes on 2 cores) in which a sampling
 # planner that cannot find a path stops early; the table's header says so, and the run ends
-# with the paper-scale command (PAPER_SCALE).
+# with the paper-scale command (paper_scale_command).
 DEFAULT_BUDGET_S = 10.0
-PAPER_SCALE = "smmp compare --trials 50 --time-budget 300 --out results/compare-paper"
 PAPER_BUDGET_S = 300.0  # s per action (paper, "Comparisons with Baselines")
 DEFAULT_JOBS = os.cpu_count() or 1  # trials are single-threaded: one per core
 
@@ -255,15 +254,13 @@ def run(args) -> int:
           f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
           + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
     if settings.time_budget < PAPER_BUDGET_S:
-        print(f"at the paper's scale (300 s per action; hours on 2 cores): {at_scale}")
+        print(f"at the paper's scale ({PAPER_BUDGET_S:g} s per action; hours on 2 cores): {at_scale}")
     return 0
 
 
 def paper_scale_command(args, preset) -> str:
-    """This run's selection (problems, methods, stack files, preset) at the paper's budget:
-    the default comparison's 50 starts (:data:`PAPER_SCALE`), or the preset's own trial count."""
-    if not (preset or args.problems or args.methods or args.stack):
-        return PAPER_SCALE
+    """This run's selection (problems, methods, stack files, preset) at the paper's budget,
+    with the paper's 50 starts or the preset's own trial count."""
     parts = ["smmp compare"]
     if preset:
         parts.append(f"--preset {preset.name}")
