@@ -19,6 +19,12 @@ def wrap(angle: float) -> float:
     return a - math.pi
 
 
+def turn(delta):
+    """The turn of least magnitude equal to ``delta`` modulo 2π, in [−π, π): the short way
+    from one heading to another (``delta`` a number or a numpy array)."""
+    return (delta + math.pi) % TWO_PI - math.pi
+
+
 def within(angle: float, lo: float, hi: float, tol: float = 1e-9) -> bool:
     """Whether ``angle`` lies in the interval [lo, hi] modulo 2π (an interval at most 2π wide)."""
     if hi - lo >= TWO_PI - tol:

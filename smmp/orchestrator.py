@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from smmp import angles
 from smmp.actions import ActionProblem, PlanningSettings, apply_action, build_action_problem
 from smmp.binding import Action
 from smmp.errors import SmmpError
@@ -165,7 +166,7 @@ def _alike(q: np.ndarray, ref: np.ndarray, akr) -> bool:
     b, yaw = akr.base_dofs, akr.base_dof("base_yaw")
     close = np.linalg.norm(q[b[:2]] - ref[b[:2]]) < ALIKE_BASE_M
     if yaw is not None:
-        d = (q[yaw] - ref[yaw] + np.pi) % (2 * np.pi) - np.pi
+        d = angles.turn(q[yaw] - ref[yaw])
         close = close and abs(d) < ALIKE_YAW_RAD
     return bool(close)
 

@@ -19,6 +19,13 @@ def test_wrap_lands_in_the_half_open_turn_and_keeps_the_heading(a):
     assert math.isclose(math.cos(w), math.cos(a), abs_tol=1e-6) and math.isclose(math.sin(w), math.sin(a), abs_tol=1e-6)
 
 
+@given(finite, finite)
+def test_turn_is_the_short_way_between_two_headings(a, b):
+    t = angles.turn(b - a)
+    assert -math.pi <= t < math.pi
+    assert math.isclose(math.cos(a + t), math.cos(b), abs_tol=1e-6) and math.isclose(math.sin(a + t), math.sin(b), abs_tol=1e-6)
+
+
 @given(finite, st.floats(-math.pi, math.pi), st.floats(0.0, 2 * math.pi))
 def test_within_is_periodic(a, lo, width):
     assert angles.within(a, lo, lo + width) == angles.within(a + 2 * math.pi, lo, lo + width)

@@ -32,6 +32,7 @@ from typing import Mapping
 
 import numpy as np
 
+from smmp import angles
 from smmp.ik import weighted_distance
 from smmp.problem import Region
 from smmp.refine import GoalRequest, candidate_goals
@@ -77,7 +78,7 @@ def neighbours(bases: np.ndarray, i: int, radius_xy: float = RADIUS_XY, radius_y
     """Indices of the bases within ``radius_xy`` and ``radius_yaw`` of base ``i`` (itself included)."""
     b = np.asarray(bases, float)
     dxy = np.linalg.norm(b[:, :2] - b[i, :2], axis=1)
-    dyaw = np.abs((b[:, 2] - b[i, 2] + np.pi) % (2 * np.pi) - np.pi)
+    dyaw = np.abs(angles.turn(b[:, 2] - b[i, 2]))
     return np.flatnonzero((dxy <= radius_xy) & (dyaw <= radius_yaw))
 
 
@@ -94,7 +95,7 @@ def region_of_cluster(bases: np.ndarray, cost: np.ndarray | None = None, *, radi
     anchor = min(range(len(b)), key=lambda i: (-len(groups[i]), cost[i], i))
     members = groups[anchor]
     pts = b[members]
-    dyaw = (pts[:, 2] - b[anchor, 2] + np.pi) % (2 * np.pi) - np.pi
+    dyaw = angles.turn(pts[:, 2] - b[anchor, 2])
     yaw0 = float(b[anchor, 2])
     lo_yaw = yaw0 + float(dyaw.min()) - padding_yaw
     hi_yaw = yaw0 + float(dyaw.max()) + padding_yaw

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
+from smmp import angles
 from smmp.ik import GoalSampling, into_limits
 from smmp.refine import GoalRequest, GoalSelection, candidate_goals
 
@@ -69,7 +70,7 @@ def travel(req_a: GoalRequest, qa: np.ndarray, req_b: GoalRequest, qb: np.ndarra
     yaw = req_a.problem.akr.base_dof("base_yaw")
     if yaw is not None:
         k = list(req_a.problem.akr.base_dofs).index(yaw)
-        d[k] = (d[k] + np.pi) % (2 * np.pi) - np.pi
+        d[k] = angles.turn(d[k])
     return float(np.sum((w * d) ** 2))
 
 
