@@ -118,6 +118,22 @@ class ActionProblem:
     # arm while the base drives), else None (the start)
     reference: np.ndarray | None = None
 
+    def carried_configuration(self) -> np.ndarray | None:
+        """The start with the base moved rigidly with the grasped link (``carried_base``)
+        and the object at its goal joints, the arm as it is: a goal configuration where the
+        base can follow the object (a drawer pulled straight out), else an IK seed near one;
+        None when the action carries no base along."""
+        if self.carried_base is None:
+            return None
+        akr, q = self.problem.akr, self.problem.q_start.copy()
+        for name, value in zip(("base_x", "base_y", "base_yaw"), self.carried_base):
+            k = akr.base_dof(name)
+            if k is not None:
+                q[k] = value
+        for k, value in self.fixed.items():
+            q[k] = value
+        return q
+
 
 def heading_window(robot, world: WorldState):
     """The robot with its yaw limits a full turn centred on the heading it starts the action

@@ -24,7 +24,7 @@ from smmp.kinematics.akr import build_robot_akr
 from smmp.kinematics.collision import close_pairs
 from smmp.metrics import arm_effort, base_effort
 from smmp.motion import Deadline, Failure, MotionQuery, MotionResult, Trajectory
-from smmp.refine import GoalRequest
+from smmp.refine import GoalRequest, GoalSelection
 from smmp.validate import validate
 from smmp.world import WorldState, base_pose_values, initial_world, static_geometry
 
@@ -132,14 +132,18 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
 
 
 def action_request(problem, actions: Sequence[Action], i: int, world: WorldState, seed: int,
-                   settings: PlanningSettings, deadline: Deadline, depth: int = 0, draw: int = 0):
+                   settings: PlanningSettings, deadline: Deadline, depth: int = 0, draw: int = 0,
+                   known: tuple[np.ndarray, ...] = ()):
     """The action problem of action ``i`` in ``world`` and the refiner's request for it.
 
     ``request.next_request(q)`` builds (lazily) the request of action ``i + 1`` in the world
     that ending action ``i`` at ``q`` leads to; look-ahead requests draw their own seeded
     random numbers, so looking ahead never changes what the current action samples.
     ``draw`` > 0 asks for a fresh, differently seeded sample of the same action (for a
-    backtrack that finds every goal of the earlier samples spent).
+    backtrack that finds every goal of the earlier samples spent). The request's ``known``
+    hints are the goals of the action the previous action's look-ahead sampled (``known``,
+    its ``GoalSelection.next_goals``) and, for an action carrying the base along with an
+    object, the carried configuration (``ActionProblem.carried_configuration``).
     """
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
@@ -154,7 +158,9 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
         return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1, draw)[1]
 
     rng = np.random.default_rng([seed, i, depth] + ([draw] if draw else []))
-    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference)
+    carried = ap.carried_configuration()
+    hints = tuple(known) + ((carried,) if carried is not None else ())
+    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference, hints)
 
 
 FRESH_DRAWS = 5  # fresh samples one backtrack may draw (a refiner may keep finding goals like the failed ones)
@@ -231,16 +237,14 @@ def _attempt(ap: ActionProblem, backend, initialiser, query: MotionQuery) -> tup
     return step, result
 
 
-def _select_goals(refiner, request: GoalRequest) -> tuple[list, dict, str, tuple[str, str] | None]:
-    """The refiner's ranked goals, info and explanation of finding none; or (nothing, {},
-    "", (error text, traceback)) when it raised."""
+def _select_goals(refiner, request: GoalRequest) -> tuple[GoalSelection, tuple[str, str] | None]:
+    """The refiner's selection; or an empty one and (error text, traceback) when it raised."""
     try:
-        selection = refiner.select_goals(request)
+        return refiner.select_goals(request), None
     except SmmpError:
         raise
     except Exception as exc:
-        return [], {}, "", component_error(exc)
-    return list(selection.goals), dict(selection.info), selection.why_none, None
+        return GoalSelection(()), component_error(exc)
 
 
 def plan_actions(problem, components: "Components", actions: Sequence[Action], world: WorldState, seed: int,
@@ -264,6 +268,9 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     fell_back: dict[int, list[str]] = {}  # action index -> fallbacks reported in every attempt
     led_to_failure: dict[int, list[np.ndarray]] = {}  # action index -> its goals the next action failed from
     draws: dict[int, int] = {}  # action index -> fresh samples drawn for it by backtracking
+    # action index -> its goals sampled by the previous action's look-ahead, for its first visit
+    # (after a backtrack it samples afresh in the new world)
+    ahead: dict[int, tuple] = {}
     backtracks = 0
     say = progress or (lambda msg: None)
     n = len(actions)
@@ -281,20 +288,24 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             t0 = time.perf_counter()
             budget = Deadline(min(settings.time_budget, deadline.remaining()))
             _, request = action_request(problem, actions, k, worlds[k], seed, settings, budget, draw=draws[k])
-            goals, _, _, _ = _select_goals(refiner, request)
+            selection, _ = _select_goals(refiner, request)
             spent[k]["refine_s"] += time.perf_counter() - t0
-            pending[k] = untried(k, goals, akr)
+            pending[k] = untried(k, list(selection.goals), akr)
+            ahead[k + 1] = selection.next_goals
             said = f"sampled afresh (draw {draws[k]}), "
         return said
     i = 0
     while i < len(actions):
         say(f"[{i + 1}/{n}] {actions[i]} ...")
         t0 = time.perf_counter()
-        ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget))
+        ap, request = action_request(problem, actions, i, worlds[i], seed, settings, Deadline(settings.time_budget),
+                                     known=ahead.pop(i, ()))
         t1 = time.perf_counter()
         refine_error, why_none = None, ""
         if i not in pending:
-            pending[i], refine_info[i], why_none, refine_error = _select_goals(refiner, request)
+            selection, refine_error = _select_goals(refiner, request)
+            pending[i], refine_info[i], why_none = list(selection.goals), dict(selection.info), selection.why_none
+            ahead[i + 1] = selection.next_goals
         t2 = time.perf_counter()
         acc = spent.setdefault(i, {"build_s": 0.0, "refine_s": 0.0, "motion_s": 0.0, "validate_s": 0.0})
         acc["build_s"] += t1 - t0

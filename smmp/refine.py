@@ -14,7 +14,7 @@ from typing import Any, Callable, Mapping, Optional, Protocol
 
 import numpy as np
 
-from smmp.ik import GoalSampling, IKSettings, sample_goal_configurations
+from smmp.ik import GoalSampling, IKSettings, sample_goal_configurations, solve_ik
 from smmp.kinematics.collision import close_pairs
 from smmp.motion import Deadline, MotionProblem
 
@@ -33,6 +33,11 @@ class GoalRequest:
     deadline: Deadline
     next_request: Optional[Callable[[np.ndarray], Optional["GoalRequest"]]] = None
     reference: np.ndarray | None = None  # where travel to a goal is measured from (None: the start)
+    # configurations likely to be goals here, for a refiner that wants them: the goals of this
+    # action the previous one's look-ahead sampled (in worlds that differ from this one where
+    # the previous action ended) and the one carried along with a held object; hints, goals
+    # only once known_goals has solved them again in this world
+    known: tuple[np.ndarray, ...] = ()
 
     @property
     def origin(self) -> np.ndarray:
@@ -49,6 +54,9 @@ class GoalSelection:
     goals: tuple[np.ndarray, ...]
     info: Mapping[str, Any] = field(default_factory=dict)
     why_none: str = ""  # when ``goals`` is empty: why, for the plan's failure reason
+    # valid goals of the next action the look-ahead sampled (in the worlds these goals lead
+    # to); the orchestrator hands them to the next action's request as ``known``
+    next_goals: tuple[np.ndarray, ...] = ()
 
 
 class Refiner(Protocol):
@@ -72,6 +80,35 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
     """Valid (in-limit, in-tolerance, collision-free) goals whose base the grid can reach
     and whose base body keeps ``base_clearance`` from obstacles, and the sampling report."""
     problem = request.problem
+    return sample_goal_configurations(
+        problem.akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,
+        collision_margin=margin, settings=IKSettings(), deadline=request.deadline,
+        accept=_acceptance(request, base_clearance), enough=ENOUGH_GOALS, patience=max_tries // 3,
+        resting=problem.resting_pairs)
+
+
+def known_goals(request: GoalRequest, margin: float, base_clearance: float = 0.0) -> list[np.ndarray]:
+    """Goals of this world from the request's ``known`` ones, each the seed of an IK solve
+    and kept by the tests :func:`candidate_goals` applies: a hint from another world is
+    off by what differs there (the grasp the previous action ended with moves the chain, an
+    object it placed, the start the grid is searched from), and a valid one returns at once."""
+    problem = request.problem
+    akr = problem.akr
+    accept = _acceptance(request, base_clearance)
+    out = []
+    for hint in request.known:
+        if len(hint) != akr.compiled.nq:
+            continue
+        q, ok = solve_ik(akr, problem.goal, hint, IKSettings(), collision_margin=margin, resting=problem.resting_pairs)
+        if ok and not accept(q):
+            out.append(q)
+    return out
+
+
+def _acceptance(request: GoalRequest, base_clearance: float) -> Callable[[np.ndarray], str]:
+    """The test a valid goal must also pass (empty string) or the cause it fails by: its base
+    reachable on the grid from the start and ``base_clearance`` from obstacles."""
+    problem = request.problem
     akr = problem.akr
     start_xy = problem.q_start[akr.base_dofs[:2]]
     grid = problem.scene.grid
@@ -83,7 +120,4 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
             return "base too close to an obstacle"
         return ""
 
-    return sample_goal_configurations(
-        akr, problem.goal, request.seeder, request.rng, max_solutions=count, max_tries=max_tries,
-        collision_margin=margin, settings=IKSettings(), deadline=request.deadline, accept=accept,
-        enough=ENOUGH_GOALS, patience=max_tries // 3, resting=problem.resting_pairs)
+    return accept

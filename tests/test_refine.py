@@ -1,5 +1,7 @@
 """Goal selection: the nearest-goal refiner and plan refinement with look-ahead (Alg. 2)."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -8,6 +10,8 @@ from smmp.goals import goal_reached
 from smmp.motion import Deadline
 from smmp.orchestrator import action_request
 from smmp.planner import Planner
+from smmp.refine import known_goals
+from smmp.actions import apply_action
 from smmp_keyconfigs.nearest import NearestGoal
 from smmp_keyconfigs.window import WindowRefiner, downsample, travel
 
@@ -123,3 +127,59 @@ def test_random_order_is_a_seeded_shuffle_of_the_same_key_configurations(door_re
     assert len(ranked.goals) >= 2 and key(shuffled[0].goals) == key(ranked.goals)
     assert all(np.array_equal(a, b) for a, b in zip(shuffled[0].goals, shuffled[1].goals))
     assert shuffled[0].info["layers"] == 1
+
+
+def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
+    """The window refiner's selection carries the valid goals it sampled for the next action;
+    given them as ``known``, the next action's own layer samples nothing more."""
+    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    ap, request = make_request(door_request, seed=2)
+    selection = ref.select_goals(request)
+    assert len(selection.next_goals) >= 6
+    problem, actions, world = door_request
+    after = apply_action(problem, world, ap, selection.goals[0])
+    _, nxt = action_request(problem, actions, 1, after, 2, PlanningSettings(), Deadline(30.0),
+                            known=selection.next_goals)
+    assert nxt.known[:-1] == selection.next_goals  # and last the configuration carried along with the door
+    known = known_goals(nxt, 0.02, 0.10)
+    assert len(known) >= len(selection.next_goals)
+    second = ref.select_goals(nxt)
+    assert second.info["known"] == len(known)
+    assert second.info["sampling"].startswith("0 tries")
+    assert all(goal_reached(nxt.problem.akr, q, nxt.problem.goal) for q in second.goals)
+
+
+def test_known_goals_are_solved_again_in_the_world_at_hand(door_request):
+    """Hints seed IK in this world: a valid one comes back as it was (its heading turned
+    into the action's window), one a little off comes back on the goal, one of another
+    model is dropped, and each must pass the tests a sampled goal passes (here: no base
+    keeps 5 m from every obstacle)."""
+    ap, request = make_request(door_request, seed=4)
+    mp = ap.problem
+    good = NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals[0]
+    turned = good.copy()
+    turned[2] += 2 * np.pi  # the same heading a whole turn round
+    off_goal = good.copy()
+    off_goal[3] += 0.05  # the shoulder turned: the hand leaves the handle
+    assert not goal_reached(mp.akr, off_goal, mp.goal)
+    hinted = replace(request, known=(turned, off_goal, good[:-1]))
+    kept = known_goals(hinted, 0.02, 0.10)
+    assert len(kept) == 2 and np.allclose(kept[0], good)
+    assert goal_reached(mp.akr, kept[1], mp.goal) and not mp.akr.compiled.in_collision(kept[1], 0.02)
+    assert known_goals(hinted, 0.02, 5.0) == []
+
+
+def test_the_configuration_carried_along_with_the_door_holds_the_handle_at_the_goal(door_request):
+    """The base moved rigidly with the handle from the pick to the opened door, the arm as
+    it was: the chain closes there with the hinge at its goal (a hint for goal selection)."""
+    ap, request = make_request(door_request, seed=1)
+    q = NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals[0]
+    problem, actions, world = door_request
+    push, _ = action_request(problem, actions, 1, apply_action(problem, world, ap, q), 1, PlanningSettings(),
+                             Deadline(30.0))
+    carried = push.carried_configuration()
+    akr = push.problem.akr
+    assert np.abs(akr.chain_residual(carried)).max() < 1e-9
+    assert goal_reached(akr, carried, push.problem.goal)
+    assert np.allclose(carried[list(akr.arm_dofs)], q[3:9])
+    assert ap.carried_configuration() is None  # a pick carries nothing along

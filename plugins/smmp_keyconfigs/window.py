@@ -20,6 +20,14 @@ samples ``candidates`` / branches goals, with at least ``max_tries // 4`` tries,
 look-ahead costs about one layer more than before. Travel between consecutive key
 configurations turns the heading the short way (each action's heading limits are a full
 turn centred on its start: ``smmp.actions.heading_window``).
+
+The look-ahead's samples of the next action are not thrown away: the selection hands them
+on (``GoalSelection.next_goals``), the orchestrator gives them to the next action's request
+as ``known`` hints, and that action's own layer starts from those still valid in the world
+it really starts in (``smmp.refine.known_goals``) and samples only what is missing. Before,
+the next action sampled its goals again from scratch; on kitchen_drawer that was about a
+fifth of the plan's time. A request's hints also hold the configuration carried along with
+the object (``ActionProblem.carried_configuration``), tried before any random seed.
 """
 
 from __future__ import annotations
@@ -32,7 +40,7 @@ from scipy.cluster.vq import kmeans2
 
 from smmp import angles
 from smmp.ik import GoalSampling, into_limits
-from smmp.refine import GoalRequest, GoalSelection, candidate_goals
+from smmp.refine import GoalRequest, GoalSelection, candidate_goals, known_goals
 
 
 def downsample(configs: list[np.ndarray], base_dofs, k: int, rng: np.random.Generator) -> list[np.ndarray]:
@@ -84,14 +92,21 @@ class WindowRefiner:
     base_clearance: float
     order: str = "travel"  # "random": the valid goals in a seeded random order (the ablation's l = 0)
 
-    def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling]:
-        found, report = candidate_goals(request, self.candidates, self.max_tries, self.collision_margin,
-                                        self.base_clearance)
-        return downsample(found, request.problem.akr.base_dofs, self.clusters, request.rng), report
+    def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling, int]:
+        """The action's key configurations, its sampling report and how many of them the
+        previous action's look-ahead had sampled already (only the rest is sampled now)."""
+        known = known_goals(request, self.collision_margin, self.base_clearance)
+        found, report = [], GoalSampling(0, 0)
+        if len(known) < self.candidates:
+            found, report = candidate_goals(request, self.candidates - len(known), self.max_tries,
+                                            self.collision_margin, self.base_clearance)
+        configs = known + found
+        return downsample(configs, request.problem.akr.base_dofs, self.clusters, request.rng), report, len(known)
 
     def _pooled_layer(self, prev_req: GoalRequest, prev: list[np.ndarray]):
-        """The next action's key configurations, pooled from the worlds of every one of
-        ``prev`` (its request in the first of them, for the chain's bookkeeping)."""
+        """The next action's request in the first world of ``prev`` (for the chain's
+        bookkeeping), its key configurations pooled from the worlds of every one of ``prev``,
+        and every valid goal sampled there (for the next action's own layer)."""
         share = max(2, -(-self.candidates // len(prev)))
         tries = max(share, self.max_tries // len(prev), self.max_tries // 4)
         first, pooled = None, []
@@ -100,29 +115,35 @@ class WindowRefiner:
                 break
             nxt = prev_req.next_request(q)
             if nxt is None:
-                return None, []
+                return None, [], []
             first = first or nxt
-            found, _ = candidate_goals(nxt, share, tries, self.collision_margin, self.base_clearance)
+            found = known_goals(nxt, self.collision_margin, self.base_clearance)[:share]
+            if len(found) < share:
+                found += candidate_goals(nxt, share - len(found), tries, self.collision_margin, self.base_clearance)[0]
             pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
         if first is None:
-            return None, []
-        return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng)
+            return None, [], []
+        return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng), pooled
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
-        first, report = self._layer(request)
+        first, report, known = self._layer(request)
         layers = [(request, first)]
+        info = {"layers": 1, "sampling": report.describe(), "known": known}
         if not first:
-            return GoalSelection((), {"layers": 1, "sampling": report.describe()}, why_none=report.describe())
+            return GoalSelection((), info, why_none=report.describe())
         if self.order == "random":  # no ranking at all: what refinement is measured against
             shuffled = request.rng.permutation(len(first))
-            return GoalSelection(tuple(first[k] for k in shuffled), {"layers": 1, "sampling": report.describe()})
+            return GoalSelection(tuple(first[k] for k in shuffled), info)
+        next_goals: list[np.ndarray] = []
         for _ in range(self.window):
             prev_req, prev = layers[-1]
             if prev_req.next_request is None or request.deadline.expired():
                 break
-            nxt, configs = self._pooled_layer(prev_req, prev)
+            nxt, configs, sampled = self._pooled_layer(prev_req, prev)
             if nxt is None:
                 break
+            if len(layers) == 1:
+                next_goals = sampled
             if not configs:
                 break  # nothing to learn from further ahead
             layers.append((nxt, configs))
@@ -159,4 +180,5 @@ class WindowRefiner:
             if k >= 0:
                 best_first[k] = min(best_first[k], c)
         order = np.argsort(best_first, kind="stable")
-        return GoalSelection(tuple(first[k] for k in order), {"layers": len(layers), "sampling": report.describe()})
+        return GoalSelection(tuple(first[k] for k in order), {**info, "layers": len(layers)},
+                             next_goals=tuple(next_goals))
