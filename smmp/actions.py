@@ -17,6 +17,8 @@ from smmp import angles
 from smmp.errors import SmmpError
 from smmp.kinematics import se3
 from smmp.kinematics.akr import GraspedObject, build_robot_akr
+from smmp.ik import into_limits
+from smmp.kinematics.collision import close_pairs
 from smmp.kinematics.fk import forward_kinematics
 from smmp.binding import Action
 from smmp.motion import JointGoal, MotionProblem, PoseGoal, SceneContext, TaskGoal
@@ -120,19 +122,31 @@ class ActionProblem:
 
     def carried_configuration(self) -> np.ndarray | None:
         """The start with the base moved rigidly with the grasped link (``carried_base``)
-        and the object at its goal joints, the arm as it is: a goal configuration where the
-        base can follow the object (a drawer pulled straight out), else an IK seed near one;
-        None when the action carries no base along."""
+        and the object at its goal joints, the arm as it is: a goal configuration (the
+        chain holds by construction) where the base can follow the object, as from a
+        drawer pulled out or a door pulled open; None when the action carries no base along
+        or that pose is outside the joint limits or within the safety distance of anything
+        (a door pushed through its frame swings the carried base into the wall: repaired
+        by IK it would be an arbitrary goal, not the continuation)."""
         if self.carried_base is None:
             return None
-        akr, q = self.problem.akr, self.problem.q_start.copy()
+        mp = self.problem
+        akr, q = mp.akr, mp.q_start.copy()
         for name, value in zip(("base_x", "base_y", "base_yaw"), self.carried_base):
             k = akr.base_dof(name)
             if k is not None:
                 q[k] = value
         for k, value in self.fixed.items():
             q[k] = value
-        return q
+        turned = into_limits(akr, q)  # the heading into this action's window; the rest clipped
+        moved = turned - q
+        yaw = akr.base_dof("base_yaw")
+        if yaw is not None:
+            moved[yaw] = angles.turn(moved[yaw])  # a whole turn is no move
+        if np.max(np.abs(moved)) > 1e-9:
+            return None
+        close = close_pairs(akr.compiled, turned, mp.safety_distance)
+        return None if set(close.pair_ids.tolist()) - set(mp.resting_pairs) else turned
 
 
 def heading_window(robot, world: WorldState):

@@ -10,7 +10,9 @@ from smmp.goals import goal_reached
 from smmp.motion import Deadline
 from smmp.orchestrator import action_request
 from smmp.planner import Planner
+from smmp.families import generate
 from smmp.refine import known_goals
+from smmp.registry import default_registry
 from smmp.actions import apply_action
 from smmp_keyconfigs.nearest import NearestGoal
 from smmp_keyconfigs.window import WindowRefiner, downsample, travel
@@ -183,3 +185,17 @@ def test_the_configuration_carried_along_with_the_door_holds_the_handle_at_the_g
     assert goal_reached(akr, carried, push.problem.goal)
     assert np.allclose(carried[list(akr.arm_dofs)], q[3:9])
     assert ap.carried_configuration() is None  # a pick carries nothing along
+
+
+def test_a_door_pushed_through_its_frame_carries_no_configuration_along(tmp_path):
+    """Pushing a door open swings the rigidly carried base into the wall: no hint then (an
+    IK repair of it would be an arbitrary goal, not the continuation)."""
+    folder = generate(default_registry().family("door"), 12, tmp_path / "door-seed-12").folder
+    planner = Planner(folder)
+    assert "push" in planner.problem.description.lower()
+    problem, actions, world = planner.problem, planner.task_plan().actions, planner.initial_world(seed=0)
+    ap, request = action_request(problem, actions, 0, world, 0, PlanningSettings(), Deadline(30.0))
+    for q in NearestGoal(3, 300, 0.02, 0.10).select_goals(request).goals:
+        push, _ = action_request(problem, actions, 1, apply_action(problem, world, ap, q), 0, PlanningSettings(),
+                                 Deadline(30.0))
+        assert push.carried_base is not None and push.carried_configuration() is None

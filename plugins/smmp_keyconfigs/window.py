@@ -27,7 +27,9 @@ as ``known`` hints, and that action's own layer starts from those still valid in
 it really starts in (``smmp.refine.known_goals``) and samples only what is missing. Before,
 the next action sampled its goals again from scratch; on kitchen_drawer that was about a
 fifth of the plan's time. A request's hints also hold the configuration carried along with
-the object (``ActionProblem.carried_configuration``), tried before any random seed.
+a held object when the base can follow it rigidly (``ActionProblem.carried_configuration``:
+a drawer pulled out, a door pulled open), tried before any random seed: on door_corridor
+the plans that used to need a second goal or a backtrack mostly take it first.
 """
 
 from __future__ import annotations
