@@ -1,5 +1,6 @@
 """Goal selection: the nearest-goal refiner and plan refinement with look-ahead (Alg. 2)."""
 
+import json
 from dataclasses import replace
 
 import numpy as np
@@ -16,6 +17,8 @@ from smmp.registry import default_registry
 from smmp.actions import apply_action
 from smmp_keyconfigs.nearest import NearestGoal
 from smmp_keyconfigs.window import WindowRefiner, downsample, travel
+
+from .conftest import run_cli
 
 
 def test_downsample_keeps_members_nearest_the_centroids():
@@ -133,8 +136,8 @@ def test_random_order_is_a_seeded_shuffle_of_the_same_key_configurations(door_re
 
 def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     """The window refiner's selection carries the valid goals it sampled for the next action;
-    given them as ``known``, the next action's own layer samples nothing more."""
-    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    given them as ``known``, the next action's own layer samples nothing more (``reuse``)."""
+    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10, reuse=True)
     ap, request = make_request(door_request, seed=2)
     selection = ref.select_goals(request)
     assert len(selection.next_goals) >= 6
@@ -149,6 +152,11 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     assert second.info["known"] == len(known)
     assert second.info["sampling"].startswith("0 tries")
     assert all(goal_reached(nxt.problem.akr, q, nxt.problem.goal) for q in second.goals)
+    # without reuse (the default) nothing is handed on and hints are ignored: it samples as before
+    plain = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    assert plain.select_goals(make_request(door_request, seed=2)[1]).next_goals == ()
+    again = plain.select_goals(nxt)
+    assert again.info["known"] == 0 and not again.info["sampling"].startswith("0 tries")
 
 
 def test_known_goals_are_solved_again_in_the_world_at_hand(door_request):
@@ -199,3 +207,16 @@ def test_a_door_pushed_through_its_frame_carries_no_configuration_along(tmp_path
         push, _ = action_request(problem, actions, 1, apply_action(problem, world, ap, q), 0, PlanningSettings(),
                                  Deadline(30.0))
         assert push.carried_base is not None and push.carried_configuration() is None
+
+
+def test_reuse_is_one_stack_file_away(tmp_path):
+    """Through the real CLI: `[refiner] reuse = true` plans the drawer, and the second
+    action's selection reports the goals it started from."""
+    stack = tmp_path / "reuse.toml"
+    stack.write_text('method = "akr"\n\n[refiner]\nreuse = true\n')
+    out = tmp_path / "plan.json"
+    status, _, err = run_cli("plan", "kitchen_drawer", "--stack", str(stack), "--seed", "1", "--quiet",
+                             "--out", str(out))
+    assert status == 0, err
+    steps = json.loads(out.read_text())["steps"]
+    assert steps[1]["info"]["refiner"]["known"] >= 1

@@ -16,20 +16,23 @@ usual. We first sampled in one branch only (the first key configuration's world)
 the paper describes; but the next action's IK seeds depend on where this one leaves the
 robot (a door's opening is seeded around the base carried along with the handle), so
 one branch's samples judged every other branch by the wrong continuations. Each branch
-samples ``candidates`` / branches goals, with at least ``max_tries // 4`` tries, so the
-look-ahead costs about one layer more than before. Travel between consecutive key
+samples ``candidates`` / branches goals but at least 2, with at least ``max_tries // 4``
+tries, so the look-ahead costs about two layers more than before (one goal per branch
+halved the drawer's goal selection but did worse on the long scenes: docs/benchmarks.md). Travel between consecutive key
 configurations turns the heading the short way (each action's heading limits are a full
 turn centred on its start: ``smmp.actions.heading_window``).
 
-The look-ahead's samples of the next action are not thrown away: the selection hands them
-on (``GoalSelection.next_goals``), the orchestrator gives them to the next action's request
-as ``known`` hints, and that action's own layer starts from those still valid in the world
-it really starts in (``smmp.refine.known_goals``) and samples only what is missing. Before,
-the next action sampled its goals again from scratch; on kitchen_drawer that was about a
-fifth of the plan's time. A request's hints also hold the configuration carried along with
-a held object when the base can follow it rigidly (``ActionProblem.carried_configuration``:
-a drawer pulled out, a door pulled open), tried before any random seed: on door_corridor
-the plans that used to need a second goal or a backtrack mostly take it first.
+With ``reuse`` (off by default), the look-ahead's samples of the next action are not thrown
+away: the selection hands them on (``GoalSelection.next_goals``), the orchestrator gives
+them to the next action's request as ``known`` hints, and that action's own layer starts
+from those still valid in the world it really starts in (``smmp.refine.known_goals``) and
+samples only what is missing; the hints also hold the configuration carried along with a
+held object when the base can follow it rigidly (``ActionProblem.carried_configuration``:
+a drawer pulled out, a door pulled open), tried before any random seed. It makes the door
+and drawer about a third faster, and the door's slow tail (second goals, backtracks)
+mostly disappears; but on the long-horizon scenes it spent a fifth more arm motion and lost
+successes (docs/benchmarks.md, "Look-ahead samples handed on"), so ``akr`` leaves it off.
+Without it, the window refiner ignores ``known`` and samples exactly as before.
 """
 
 from __future__ import annotations
@@ -93,11 +96,12 @@ class WindowRefiner:
     collision_margin: float
     base_clearance: float
     order: str = "travel"  # "random": the valid goals in a seeded random order (the ablation's l = 0)
+    reuse: bool = False  # start from the request's known goals (see the module docstring)
 
     def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling, int]:
         """The action's key configurations, its sampling report and how many of them the
         previous action's look-ahead had sampled already (only the rest is sampled now)."""
-        known = known_goals(request, self.collision_margin, self.base_clearance)
+        known = known_goals(request, self.collision_margin, self.base_clearance) if self.reuse else []
         found, report = [], GoalSampling(0, 0)
         if len(known) < self.candidates:
             found, report = candidate_goals(request, self.candidates - len(known), self.max_tries,
@@ -119,7 +123,7 @@ class WindowRefiner:
             if nxt is None:
                 return None, [], []
             first = first or nxt
-            found = known_goals(nxt, self.collision_margin, self.base_clearance)[:share]
+            found = known_goals(nxt, self.collision_margin, self.base_clearance)[:share] if self.reuse else []
             if len(found) < share:
                 found += candidate_goals(nxt, share - len(found), tries, self.collision_margin, self.base_clearance)[0]
             pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
@@ -183,4 +187,4 @@ class WindowRefiner:
                 best_first[k] = min(best_first[k], c)
         order = np.argsort(best_first, kind="stable")
         return GoalSelection(tuple(first[k] for k in order), {**info, "layers": len(layers)},
-                             next_goals=tuple(next_goals))
+                             next_goals=tuple(next_goals) if self.reuse else ())
