@@ -18,9 +18,9 @@ robot (a door's opening is seeded around the base carried along with the handle)
 one branch's samples judged every other branch by the wrong continuations. Each branch
 samples ``candidates`` / branches goals but at least 2, with at least ``max_tries // 4``
 tries, so the look-ahead costs about two layers more than before (one goal per branch
-halved the drawer's goal selection but did worse on the long scenes: docs/benchmarks.md). Travel between consecutive key
-configurations turns the heading the short way (each action's heading limits are a full
-turn centred on its start: ``smmp.actions.heading_window``).
+halved the drawer's goal selection but did worse on the long scenes: docs/benchmarks.md).
+Travel between consecutive key configurations turns the heading the short way (each
+action's heading limits are a full turn centred on its start: ``smmp.actions.heading_window``).
 
 With ``reuse`` (off by default), the look-ahead's samples of the next action are not thrown
 away: the selection hands them on (``GoalSelection.next_goals``), the orchestrator gives
