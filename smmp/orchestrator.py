@@ -140,10 +140,10 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
     that ending action ``i`` at ``q`` leads to; look-ahead requests draw their own seeded
     random numbers, so looking ahead never changes what the current action samples.
     ``draw`` > 0 asks for a fresh, differently seeded sample of the same action (for a
-    backtrack that finds every goal of the earlier samples spent). The request's ``known``
-    hints are the goals of the action the previous action's look-ahead sampled (``known``,
-    its ``GoalSelection.next_goals``) and, for an action carrying the base along with an
-    object, the carried configuration (``ActionProblem.carried_configuration``).
+    backtrack that finds every goal of the earlier samples spent). ``known``: the goals of
+    the action the previous action's look-ahead sampled (its ``GoalSelection.next_goals``),
+    hints for the request; ``request.carried()`` gives the configuration carried along with
+    a held object (``ActionProblem.carried_configuration``), computed only when asked.
     """
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
@@ -158,9 +158,8 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
         return action_request(problem, actions, i + 1, after, seed, settings, deadline, depth + 1, draw)[1]
 
     rng = np.random.default_rng([seed, i, depth] + ([draw] if draw else []))
-    carried = ap.carried_configuration()
-    hints = tuple(known) + ((carried,) if carried is not None else ())
-    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference, hints)
+    return ap, GoalRequest(mp, seeder, rng, ap.weights, deadline, next_request, ap.reference, tuple(known),
+                           ap.carried_configuration)
 
 
 FRESH_DRAWS = 5  # fresh samples one backtrack may draw (a refiner may keep finding goals like the failed ones)

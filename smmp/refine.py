@@ -35,9 +35,11 @@ class GoalRequest:
     reference: np.ndarray | None = None  # where travel to a goal is measured from (None: the start)
     # configurations likely to be goals here, for a refiner that wants them: the goals of this
     # action the previous one's look-ahead sampled (in worlds that differ from this one where
-    # the previous action ended) and the one carried along with a held object; hints, goals
-    # only once known_goals has solved them again in this world
+    # the previous action ended), and ``carried()``, the one carried along with a held object
+    # (None when there is none; computed on demand, a collision query); hints, goals only once
+    # known_goals has solved them again in this world
     known: tuple[np.ndarray, ...] = ()
+    carried: Optional[Callable[[], Optional[np.ndarray]]] = None
 
     @property
     def origin(self) -> np.ndarray:
@@ -88,15 +90,17 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
 
 
 def known_goals(request: GoalRequest, margin: float, base_clearance: float = 0.0) -> list[np.ndarray]:
-    """Goals of this world from the request's ``known`` ones, each the seed of an IK solve
-    and kept by the tests :func:`candidate_goals` applies: a hint from another world is
-    off by what differs there (the grasp the previous action ended with moves the chain, an
-    object it placed, the start the grid is searched from), and a valid one returns at once."""
+    """Goals of this world from the request's ``known`` ones and its carried configuration,
+    each the seed of an IK solve and kept by the tests :func:`candidate_goals` applies: a
+    hint from another world is off by what differs there (the grasp the previous action
+    ended with moves the chain, an object it placed, the start the grid is searched from),
+    and a valid one returns at once."""
     problem = request.problem
     akr = problem.akr
     accept = _acceptance(request, base_clearance)
+    carried = request.carried() if request.carried is not None else None
     out = []
-    for hint in request.known:
+    for hint in request.known + ((carried,) if carried is not None else ()):
         if len(hint) != akr.compiled.nq:
             continue
         q, ok = solve_ik(akr, problem.goal, hint, IKSettings(), collision_margin=margin, resting=problem.resting_pairs)

@@ -145,7 +145,7 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     after = apply_action(problem, world, ap, selection.goals[0])
     _, nxt = action_request(problem, actions, 1, after, 2, PlanningSettings(), Deadline(30.0),
                             known=selection.next_goals)
-    assert nxt.known[:-1] == selection.next_goals  # and last the configuration carried along with the door
+    assert nxt.known == selection.next_goals and nxt.carried() is not None  # the door pulled open carries one
     known = known_goals(nxt, 0.02, 0.10)
     assert len(known) >= len(selection.next_goals)
     second = ref.select_goals(nxt)
