@@ -15,7 +15,8 @@ asks whether the task is possible *in principle* (docs/scene-families.md):
 - the start region holds a collision-free start (the planner's own start sampling);
 - no object penetrates an obstacle at its start, along the way to each joint goal, or at a
   pose goal;
-- every goal has a grasp whose target, at the object's start and at that goal, is within
+- every goal has a grasp whose target, at the object's start, at that goal and, for a
+  joint goal, at every one of ``SWEEP_STEPS`` joint values on the way, is within
   the arm's reach envelope (:class:`ReachEnvelope`, derived from the UR5e's link lengths and
   the gripper) from some base pose whose exact box footprint is free, which the base can
   reach from the start on the planner's occupancy grid, and from whose shoulder the straight
@@ -367,6 +368,26 @@ def _reach_free(problem, env: ReachEnvelope, world, T_tcp: np.ndarray, start_xy,
     return False
 
 
+def _goal_states(problem, start, obj, goal, grasp):
+    """``(what, world, grasp target)`` of each state the object passes through while held
+    towards ``goal``: the goal itself first, then, for a joint goal, the joint values on
+    the way (``SWEEP_STEPS``; a door's swing, a drawer's stroke). A door's handle can be in
+    reach closed and open but out of reach half-way, where the base cannot yet pass the
+    leaf; that scene is impossible however it is planned."""
+    if goal.kind != "joints":
+        from smmp.kinematics.fk import forward_kinematics
+
+        root = _goal_root_pose(obj, goal)
+        T_link = forward_kinematics(obj.tree, obj.joints, root)[grasp.link]
+        yield f"at goal {goal.name}", _world_at(problem, start, obj.name, root_pose=root), T_link @ grasp.pose
+        return
+    for s in np.linspace(1.0, 0.0, SWEEP_STEPS + 1)[:-1]:
+        js = {j: obj.joints[j] + s * (v - obj.joints[j]) for j, v in goal.joints.items()}
+        what = (f"at goal {goal.name}" if s == 1.0 else
+                f"on the way to goal {goal.name} ({', '.join(f'{j}={v:.3f}' for j, v in js.items())})")
+        yield what, _world_at(problem, start, obj.name, joints=js), obj.link_poses(js)[grasp.link] @ grasp.pose
+
+
 def check_scene(problem, start_seed: int = 0) -> str:
     """Why ``problem`` cannot be planned even in principle, or ``""`` when it passes (see
     the module docstring). Uses no IK: a passing scene may still be hard for a planner."""
@@ -391,26 +412,18 @@ def check_scene(problem, start_seed: int = 0) -> str:
                                    obj.link_poses()[grasp.link] @ grasp.pose, start_xy, clearance)
                     for g, grasp in obj.grasps.items()}
         for goal in obj.goals.values():
-            ok = False
+            ok, state = False, "at its start"
             for g, grasp in obj.grasps.items():
                 if not at_start[g]:
                     continue
-                if goal.kind == "joints":
-                    world = _world_at(problem, start, obj.name, joints=goal.joints)
-                    T_link = obj.link_poses(goal.joints)[grasp.link]
-                else:
-                    root = _goal_root_pose(obj, goal)
-                    world = _world_at(problem, start, obj.name, root_pose=root)
-                    from smmp.kinematics.fk import forward_kinematics
-
-                    T_link = forward_kinematics(obj.tree, obj.joints, root)[grasp.link]
-                if _reach_free(problem, env, world, T_link @ grasp.pose, start_xy, clearance):
+                state = next((what for what, world, T in _goal_states(problem, start, obj, goal, grasp)
+                              if not _reach_free(problem, env, world, T, start_xy, clearance)), "")
+                if not state:
                     ok = True
                     break
             if not ok:
                 where = ("no grasp of it is" if not any(at_start.values()) else "none of its grasps reachable at "
                          "the start is")
-                state = "at its start" if not any(at_start.values()) else f"at goal {goal.name}"
                 return (f"objects.{obj.name}: {where} within the arm's reach ({env.usable:.3f} m from the shoulder at "
                         f"{env.shoulder_height:.4f} m) from a free base pose the robot can drive to, {state}")
     return ""

@@ -84,6 +84,18 @@ def test_the_reasoned_check_rejects_a_handle_out_of_reach(tmp_path):
     assert not list(tmp_path.glob(".high*"))  # no scratch folders left behind
 
 
+def test_a_door_out_of_reach_half_way_through_its_swing_is_resampled(tmp_path):
+    """Door seed 8's first draft (a 0.86 m door pushed open to 1.23 rad, handle at 1.12 m)
+    has its handle in reach closed and open, but not at 1.16 rad: the leaf still blocks the
+    base's way through the doorway there, and from behind the wall the handle is too far.
+    The check follows the swing, so that draft is rejected and another one drawn."""
+    g = generate(default_registry().family("door"), 8, tmp_path / "door-seed-8")
+    readme = (g.folder / "README.md").read_text()
+    assert "1. objects.door: none of its grasps reachable at the start is within the arm's reach" in readme
+    assert "on the way to goal opened (hinge=1.158)" in readme
+    assert check_scene(load_problem(g.folder)) == ""  # the draft kept is in reach all the way
+
+
 def test_the_envelope_bounds_the_real_arm():
     robot = mobile_ur5e()
     env = reach_envelope(robot)
