@@ -45,11 +45,12 @@ class PlanningSettings:
     time_budget: float = 30.0  # per action, seconds
     contact_margin: float = 0.05  # object links this close to an obstacle at the start are exempt from it
     goal_tries: int = 2  # goal configurations tried per visit of an action, best first (paper: retries per action)
-    # times per plan a failed action may send the previous one to its next goal: 2 stopped
-    # plans with most of their budget left (mirrored door_corridor: 3/10 with 2, 7/10 with 8
-    # and fresh samples when the ranked goals are spent, docs/benchmarks.md); the plan's
-    # time budget bounds the rest
-    backtracks: int = 8
+    # times per plan a failed action may send the previous one to its next goal, or None: as
+    # often as the plan's time budget allows. A count stopped plans with budget left that
+    # would have succeeded (mirrored door_corridor: 3/10 with 2, 7/10 with 8, 9/10 bounded
+    # by the budget only; docs/benchmarks.md); a protocol that fixes it sets it (the
+    # ablation preset: 2), and so do tests that must end before the clock does
+    backtracks: int | None = None
 
 
 def _ee_rigid_group(tree, ee_link: str) -> list[str]:

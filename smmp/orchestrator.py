@@ -253,7 +253,8 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     re-planned to its next goal unlike every goal of it that led to a failure here — sampled
     afresh when the ranked ones are spent; an action that cannot send the plan back (the
     first, or the previous has no goal left) goes on with its own next goals, sampled afresh
-    likewise. Each of these backtracks counts, at most ``settings.backtracks`` per plan; an
+    likewise. Each of these backtracks counts, at most ``settings.backtracks`` per plan (by
+    default as many as the budget allows); an
     action whose refiner raised or found no goal ends the plan. Every attempt gets at most
     ``settings.time_budget`` seconds, and all attempts together at most that per action of
     the plan."""
@@ -271,8 +272,15 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     # (after a backtrack it samples afresh in the new world)
     ahead: dict[int, tuple] = {}
     backtracks = 0
+    furthest: tuple[int, StepRecord] | None = None  # the last failure of the furthest action that failed
     say = progress or (lambda msg: None)
     n = len(actions)
+
+    def may_backtrack() -> bool:
+        return settings.backtracks is None or backtracks < settings.backtracks
+
+    def counted() -> str:
+        return f"{backtracks}" if settings.backtracks is None else f"{backtracks}/{settings.backtracks}"
 
     def untried(k: int, goals: list, akr) -> list:
         return [q for q in goals if not any(_alike(q, f, akr) for f in led_to_failure.get(k, ()))]
@@ -325,26 +333,31 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             error_info = {"traceback": refine_error[1]} if refine_error else {}
             if refine_error:
                 failure, reason = Failure.ERROR, f"refiner failed: {refine_error[0]}"
-            elif had_goals:
-                failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent"
+            elif had_goals or deadline.expired():  # goals untried, or sampling cut short
+                failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent" + (
+                    "" if had_goals else f" choosing goals ({why_none or 'none found'})")
             elif acc["motion_s"] == 0:
                 failure, reason = Failure.NO_GOAL, ("no IK goal: no valid goal configuration found"
                                                     + (f" ({why_none})" if why_none else ""))
             else:
                 failure, reason = Failure.NO_GOAL, "no IK goal: every goal configuration was tried"
             step = StepRecord(actions[i], False, failure, reason, info=error_info)
+        if step.failure is Failure.TIMEOUT:
+            step = replace(step, failure_reason=step.failure_reason + _blocked_by(furthest, i))
         step = replace(step, timings=dict(acc), fallbacks=tuple(fell_back.get(i, ())),
                        info={**step.info, "refiner": refine_info.get(i, {}), "goals_tried": tried,
                              "backtracks": backtracks})
         del steps[i:]
         steps.append(step)
         say(_step_line(i, n, step, time.perf_counter() - t0, tried, deadline))
+        if not step.success and step.failure is not Failure.TIMEOUT and (furthest is None or i >= furthest[0]):
+            furthest = (i, step)
         if step.success:
             del worlds[i + 1:]
             worlds.append(apply_action(problem, worlds[i], ap, result.trajectory.waypoints[-1]))
             i += 1
             continue
-        if i > 0 and backtracks < settings.backtracks and not deadline.expired():
+        if i > 0 and may_backtrack() and not deadline.expired():
             # the previous action ends elsewhere; goals like those that led to a failure here
             # would lead to the same local minima (the paper's argument for down-sampling)
             led_to_failure.setdefault(i - 1, []).append(steps[i - 1].trajectory.waypoints[-1])
@@ -352,21 +365,30 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             fresh = refill(i - 1, ap.problem.akr)
             if pending[i - 1]:
                 backtracks += 1
-                say(f"  backtrack {backtracks}/{settings.backtracks}: [{i}/{n}] {actions[i - 1]} re-planned to its "
+                say(f"  backtrack {counted()}: [{i}/{n}] {actions[i - 1]} re-planned to its "
                     f"next goal ({fresh}{len(pending[i - 1])} left)")
                 pending.pop(i, None)  # this action is sampled afresh in the new world
                 i -= 1
                 continue
-        if (backtracks < settings.backtracks and step.failure not in (Failure.ERROR, Failure.NO_GOAL)
-                and not deadline.expired()):
+        if may_backtrack() and step.failure not in (Failure.ERROR, Failure.NO_GOAL) and not deadline.expired():
             fresh = refill(i, ap.problem.akr)  # no way back: this action's own next goals
             if pending[i]:
                 backtracks += 1
-                say(f"  backtrack {backtracks}/{settings.backtracks}: [{i + 1}/{n}] {actions[i]} goes on to its "
+                say(f"  backtrack {counted()}: [{i + 1}/{n}] {actions[i]} goes on to its "
                     f"next goals ({fresh}{len(pending[i])} left)")
                 continue
         break
     return steps
+
+
+def _blocked_by(furthest: "tuple[int, StepRecord] | None", i: int) -> str:
+    """What the budget was spent on: the last failure of the furthest action that failed,
+    when a plan that backtracked runs out of time (the kind stays a timeout)."""
+    if furthest is None:
+        return ""
+    k, step = furthest
+    where = "this action" if k == i else str(step.action)
+    return f"; before, {where} last failed: {step.failure.value} ({step.failure_reason})"
 
 
 def _step_line(i: int, n: int, step: StepRecord, visit_s: float, tried: int, deadline: Deadline) -> str:

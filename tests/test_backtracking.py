@@ -87,7 +87,7 @@ def test_the_first_action_goes_on_with_its_next_goals_when_there_is_no_way_back(
     lines = []
     result = planner.plan(seed=0, progress=lines.append)
     assert result.success, result.failure_reason
-    assert "  backtrack 1/8: [1/2] pick-akr(drawer, handle) goes on to its next goals (6 left)" in lines
+    assert "  backtrack 1: [1/2] pick-akr(drawer, handle) goes on to its next goals (6 left)" in lines
     assert result.steps[0].info["goals_tried"] == 1  # on its second visit
 
 

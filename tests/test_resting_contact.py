@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from smmp import Failure, Planner
+from smmp import Failure, Planner, PlanningSettings
 from smmp.kinematics.collision import pair_distances
 from smmp.validate import RESTING_TOLERANCE
 
@@ -38,9 +38,18 @@ def test_a_box_placed_2_mm_above_the_table_validates():
 
 
 def test_a_box_sunk_1_cm_into_the_table_is_rejected(tmp_path):
-    result = Planner(variant(tmp_path, 0.65)).plan(seed=0)
+    """No pick the plan backtracks to gives the place a goal (two backtracks: by default
+    the plan would go on trying picks until its budget is spent)."""
+    result = Planner(variant(tmp_path, 0.65), settings=PlanningSettings(backtracks=2)).plan(seed=0)
     assert not result.success and result.failure is Failure.NO_GOAL
     assert "table_b" in result.failure_reason
+
+
+def test_a_plan_out_of_budget_says_what_it_was_backtracking_from(tmp_path):
+    result = Planner(variant(tmp_path, 0.65), settings=PlanningSettings(time_budget=5.0)).plan(seed=0)
+    assert not result.success and result.failure is Failure.TIMEOUT
+    assert result.steps[-1].info["backtracks"] >= 1
+    assert "last failed: no-goal" in result.failure_reason and "table_b" in result.failure_reason
 
 
 def test_without_a_named_support_the_margin_keeps_the_box_off_the_table(tmp_path):
@@ -49,7 +58,7 @@ def test_without_a_named_support_the_margin_keeps_the_box_off_the_table(tmp_path
     scene.write_text(scene.read_text().replace('support = "table_b"\n', ""))
     planner = Planner(folder)
     assert planner.action_problem(0, start=(-1.2, 0.0, 0.0)).problem.resting_pairs == ()
-    assert not planner.plan(seed=0).success
+    assert not Planner(folder, settings=PlanningSettings(backtracks=2)).plan(seed=0).success
 
 
 @pytest.mark.parametrize("support", ["table_c", "box"])
