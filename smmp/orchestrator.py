@@ -253,11 +253,10 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
     re-planned to its next goal unlike every goal of it that led to a failure here — sampled
     afresh when the ranked ones are spent; an action that cannot send the plan back (the
     first, or the previous has no goal left) goes on with its own next goals, sampled afresh
-    likewise. Each of these backtracks counts, at most ``settings.backtracks`` per plan (by
-    default as many as the budget allows); an
-    action whose refiner raised or found no goal ends the plan. Every attempt gets at most
-    ``settings.time_budget`` seconds, and all attempts together at most that per action of
-    the plan."""
+    likewise, unless its refiner raised or found none: that ends the plan. Each of these
+    backtracks counts, at most ``settings.backtracks`` per plan (None: as many as the budget
+    allows). Every attempt gets at most ``settings.time_budget`` seconds, and all attempts
+    together at most that per action of the plan."""
     refiner, initialiser, backend = components.refiner, components.initialiser, components.motion_backend
     deadline = Deadline(settings.time_budget * max(1, len(actions)))
     worlds = [world]
