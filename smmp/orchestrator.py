@@ -341,9 +341,9 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             else:
                 failure, reason = Failure.NO_GOAL, "no IK goal: every goal configuration was tried"
             step = StepRecord(actions[i], False, failure, reason, info=error_info)
-        if step.failure is Failure.TIMEOUT:
-            step = replace(step, failure_reason=step.failure_reason + _blocked_by(furthest, i))
-        step = replace(step, timings=dict(acc), fallbacks=tuple(fell_back.get(i, ())),
+        blocked = _blocked_by(furthest, i) if step.failure is Failure.TIMEOUT else ""
+        step = replace(step, failure_reason=step.failure_reason + blocked, timings=dict(acc),
+                       fallbacks=tuple(fell_back.get(i, ())),
                        info={**step.info, "refiner": refine_info.get(i, {}), "goals_tried": tried,
                              "backtracks": backtracks})
         del steps[i:]

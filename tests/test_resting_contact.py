@@ -56,9 +56,9 @@ def test_without_a_named_support_the_margin_keeps_the_box_off_the_table(tmp_path
     folder = variant(tmp_path, 0.662)
     scene = folder / "scene.toml"
     scene.write_text(scene.read_text().replace('support = "table_b"\n', ""))
-    planner = Planner(folder)
+    planner = Planner(folder, settings=PlanningSettings(backtracks=2))
     assert planner.action_problem(0, start=(-1.2, 0.0, 0.0)).problem.resting_pairs == ()
-    assert not Planner(folder, settings=PlanningSettings(backtracks=2)).plan(seed=0).success
+    assert not planner.plan(seed=0).success
 
 
 @pytest.mark.parametrize("support", ["table_c", "box"])
