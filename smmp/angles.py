@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 TWO_PI = 2.0 * math.pi
 
 
-def wrap(angle: float) -> float:
-    """``angle`` in (−π, π]."""
+def wrap(angle):
+    """``angle`` in (−π, π] (a number, or each entry of a numpy array)."""
+    if isinstance(angle, np.ndarray):
+        return -turn(-angle)
     a = math.fmod(float(angle) + math.pi, TWO_PI)
     a = a + TWO_PI if a <= 0.0 else a
     return a - math.pi

@@ -569,35 +569,39 @@ class BaseFootprint:
         return blocked_predicate(self.obstacles, footprint=box, inflation=clearance)(np.asarray(xy, float))
 
     def free(self, x: float, y: float, yaw: float, clearance: float = 0.0) -> bool:
-        """The box at ``(x, y)`` with heading ``yaw`` keeps ``clearance`` from every obstacle.
-
-        Hot (every IK seed asks it): without a clearance, one separating-axis test against
-        all box obstacles at once (:meth:`_arrays`, built once) and one point-box distance
-        against all discs; the same tests as :meth:`blocked`, which a clearance uses."""
+        """The box at ``(x, y)`` with heading ``yaw`` keeps ``clearance`` from every obstacle."""
         if clearance > 0:
             return not bool(self.blocked(np.array([[x, y]]), yaw, clearance)[0])
+        return bool(self.free_poses(np.array([[x, y]], float), np.array([yaw], float))[0])
+
+    def free_poses(self, xy: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+        """``(k,)`` bool: the box at each of ``xy`` (k, 2) with its own heading ``yaw`` (k,)
+        overlaps no obstacle.
+
+        Hot (IK seeds are drawn in blocks and the first free one kept): one separating-axis
+        test of every pose against every box obstacle at once (:meth:`_arrays`, built once),
+        and the point-box distance of every disc; the same tests as :meth:`blocked`."""
         corners, axes, extent, radii, discs = self._arrays
-        R = _rot(yaw)
+        xy, yaw = np.asarray(xy, float).reshape(-1, 2), np.asarray(yaw, float).reshape(-1)
         half = np.asarray(self.half_extents, float)
-        centre = np.array([x, y], float)
-        if len(discs):  # disc centres in the box frame: the point-box distance of blocked_predicate
-            q = np.abs((discs - centre) @ R) - half
-            d = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(np.max(q, axis=1), 0.0)
-            if np.any(d < radii):
-                return False
+        c, s = np.cos(yaw), np.sin(yaw)
+        own_axes = np.stack([np.stack([c, s], 1), np.stack([-s, c], 1)], 1)  # (k, 2, 2): rows are the box's x, y
+        free = np.ones(len(xy), bool)
+        if len(discs):  # disc centres in each box's frame: the point-box distance of blocked_predicate
+            local = np.abs(np.einsum("kdi,kai->kda", discs[None] - xy[:, None], own_axes)) - half
+            d = np.linalg.norm(np.maximum(local, 0.0), axis=2) + np.minimum(local.max(axis=2), 0.0)
+            free &= ~np.any(d < radii, axis=1)
         if not len(corners):
-            return True
+            return free
         # separating axes: the footprint's two (its own extent there is centre ± half) and
         # each obstacle's two (the obstacle's extent there is constant, see _arrays)
-        own_axes = R.T  # rows: the footprint's x and y axes
-        own = centre + _SIGNS * half @ own_axes  # (4, 2) corners
-        pb = corners @ own_axes.T  # (k, 4, 2): obstacle corners on the footprint's axes
-        mid = own_axes @ centre
-        sep = (pb.max(axis=1) < mid - half) | (pb.min(axis=1) > mid + half)  # (k, 2)
-        pa = own @ axes.reshape(-1, 2).T  # (4, 2k): footprint corners on the obstacles' axes
-        lo, hi = pa.min(axis=0).reshape(-1, 2), pa.max(axis=0).reshape(-1, 2)
-        sep |= (hi < extent[:, :, 0]) | (lo > extent[:, :, 1])
-        return bool(np.all(np.any(sep, axis=1)))
+        own = xy[:, None, :] + np.einsum("ca,kai->kci", _SIGNS * half, own_axes)  # (k, 4, 2) corners
+        pb = np.einsum("nci,kai->knac", corners, own_axes)  # obstacle corners on the footprint's axes
+        mid = np.einsum("kai,ki->ka", own_axes, xy)[:, None, :]
+        sep = (pb.max(axis=3) < mid - half) | (pb.min(axis=3) > mid + half)  # (k, n, 2)
+        pa = np.einsum("kci,nai->knac", own, axes)  # footprint corners on the obstacles' axes
+        sep |= (pa.max(axis=3) < extent[None, :, :, 0]) | (pa.min(axis=3) > extent[None, :, :, 1])
+        return free & np.all(np.any(sep, axis=2), axis=1)
 
     @cached_property
     def _arrays(self):

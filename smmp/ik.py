@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable, Iterator, Mapping
 
 import numpy as np
 
 from smmp import angles
 from smmp.goals import goal_reached, task_residual
-from smmp.kinematics.collision import close_pairs, distance_rows
+from smmp.kinematics.collision import close_pairs, distance_rows_many
 from smmp.motion import Deadline, TaskGoal
 
 
@@ -56,51 +56,151 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     With ``collision_margin``, pairs closer than it join the least-squares problem as
     hinge rows pushing them apart (weight ``collision_weight``); a solution must then be
     clear of every pair by the margin as well — but ``resting`` pairs (a placed object on
-    its support) by 0 only.
+    its support) by 0 only. :func:`solve_ik_stream` with one seed.
     """
+    for _, q, ok in solve_ik_stream(akr, goal, iter([q0]), 1, settings, active, collision_margin, resting):
+        return q, ok
+    raise AssertionError("unreachable: one seed gives one result")
+
+
+#: how far past its margin the IK pushes a pair (m): a pair pushed out to exactly its margin
+#: is clear to the exact distance but not always to coal's margin test, which the solution
+#: is judged by (:func:`_clear`), within its own tolerance
+CLEARANCE_SLACK = 1e-5
+
+
+def solve_ik_stream(akr, goal: TaskGoal, seeds: Iterator[np.ndarray | None], width: int,
+                    settings: IKSettings = IKSettings(), active: np.ndarray | None = None,
+                    collision_margin: float | None = None,
+                    resting: tuple[int, ...] = ()) -> Iterator[tuple[int, np.ndarray, bool]]:
+    """:func:`solve_ik` from each of ``seeds``, ``width`` of them at a time: yields
+    ``(k, q, ok)`` as the k-th seed (from 0) finishes, each as if solved alone (up to round-off); a
+    finished seed's place is taken by the next one, drawn only then. A None drawn from
+    ``seeds`` means "none for now": the seeds in flight iterate once before the next draw
+    (with none in flight, the stream ends). Stop iterating to stop.
+
+    Why several at once: one iteration of one seed is a few microseconds of pinocchio and
+    coal but about a hundred of numpy overhead (the collision broad phase, the step's
+    solve), paid once per iteration for all the seeds in flight. Each step is the damped
+    least-squares step in its primal form, ``(J^T J + λI)^{-1} J^T r`` (equal to
+    ``J^T (J J^T + λI)^{-1} r``), so that seeds with different numbers of collision rows
+    share one stacked solve of the size of the active joints.
+    """
+    c = akr.compiled
     margins = None
     if collision_margin is not None:
-        margins = np.full(len(akr.compiled.pair_names), float(collision_margin))
-        margins[list(resting)] = 0.0
-    lo, hi = akr.compiled.lower, akr.compiled.upper
-    heading = _full_turn_heading(akr)
-    q = _into(np.asarray(q0, dtype=float).copy(), heading, lo, hi)
-    mask = np.ones(len(q), bool) if active is None else np.asarray(active, bool)
-    tight = _tight(goal, settings.goal_margin)
-    avoiding = False
-    best, since = np.inf, 0
-    for _ in range(settings.max_iterations):
-        r, J = _stacked(akr, q, goal)
-        norm = float(np.linalg.norm(r))
-        if norm < 0.99 * best:
-            best, since = norm, 0
-        else:
-            since += 1
-            if since >= settings.stall_iterations:
-                break  # no progress: a local minimum away from the goal
-        clear = True
+        margins = np.full(len(c.pair_names), float(collision_margin) + CLEARANCE_SLACK)
+        margins[list(resting)] = 0.0  # a placed object touches its support: no slack there
+    flight = _Flight(akr, goal, settings, active, collision_margin, margins, bool(resting))
+    drawn = 0
+    while True:
+        while len(flight) < width:
+            q0 = next(seeds, None)
+            if q0 is None:
+                break  # exhausted, or none for now
+            flight.add(drawn, q0)
+            drawn += 1
+        if not len(flight):
+            return
+        yield from flight.iterate()
+
+
+class _Flight:
+    """The IK seeds in flight and their state, one row each (see :func:`solve_ik_stream`)."""
+
+    def __init__(self, akr, goal, settings: IKSettings, active, margin: float | None, margins, relaxed: bool):
+        c = akr.compiled
+        self.akr, self.goal, self.settings = akr, goal, settings
+        self.margin, self.margins, self.relaxed = margin, margins, relaxed
+        self.tight = _tight(goal, settings.goal_margin)
+        self.heading, self.lo, self.hi = _full_turn_heading(akr), c.lower, c.upper
+        self.cols = np.flatnonzero(np.ones(c.nq, bool) if active is None else np.asarray(active, bool))
+        self.damping = settings.damping * np.eye(len(self.cols))
+        self.tag = np.zeros(0, dtype=int)
+        self.Q = np.zeros((0, c.nq))
+        self.best, self.since = np.zeros(0), np.zeros(0, dtype=int)
+        self.avoiding, self.iterations = np.zeros(0, bool), np.zeros(0, dtype=int)
+
+    def __len__(self) -> int:
+        return len(self.tag)
+
+    def add(self, tag: int, q0) -> None:
+        q = _into(np.array(q0, dtype=float).reshape(1, -1), self.heading, self.lo, self.hi)
+        self.tag = np.append(self.tag, tag)
+        self.Q = np.vstack([self.Q, q])
+        self.best, self.since = np.append(self.best, np.inf), np.append(self.since, 0)
+        self.avoiding, self.iterations = np.append(self.avoiding, False), np.append(self.iterations, 0)
+
+    def _keep(self, keep: np.ndarray) -> None:
+        self.tag, self.Q, self.best = self.tag[keep], self.Q[keep], self.best[keep]
+        self.since, self.avoiding, self.iterations = self.since[keep], self.avoiding[keep], self.iterations[keep]
+
+    def iterate(self) -> list[tuple[int, np.ndarray, bool]]:
+        """One iteration of every seed in flight; the seeds it finishes, in flight order."""
+        s, akr, Q = self.settings, self.akr, self.Q
+        R, J = _stacked_many(akr, Q, self.goal)
+        norm = np.linalg.norm(R, axis=1)
+        progress = norm < 0.99 * self.best
+        self.best[progress] = norm[progress]
+        self.since = np.where(progress, 0, self.since + 1)
+        stalled = self.since >= s.stall_iterations  # no progress: a local minimum away from the goal
         # once per iteration (q is the same below), the chain part from the residual at hand
-        chain = r[: akr.chain_dim]
-        converged = (not len(chain) or np.max(np.abs(chain)) <= settings.chain_tol) and goal_reached(akr, q, tight)
-        if collision_margin is not None and (avoiding or converged):
-            avoiding = True  # collisions are only pushed apart near a solution: cheaper
-            d, Jd, ids = distance_rows(akr.compiled, q, collision_margin)
-            close = d < margins[ids]
-            if np.any(close):
-                clear = False
-                w = settings.collision_weight
-                r = np.concatenate([r, w * (d[close] - margins[ids][close])])
-                J = np.vstack([J, w * Jd[close]])
-        if clear and converged:
-            return q, True
-        Ja = J[:, mask]
-        dq = -Ja.T @ np.linalg.solve(Ja @ Ja.T + settings.damping * np.eye(len(r)), r)
-        dq *= min(1.0, settings.step_limit / max(1e-12, np.max(np.abs(dq))))
-        q[mask] += dq
-        _into(q, heading, lo, hi)  # a full-turn heading wraps round, as the base does; the rest clips
-    if collision_margin is not None and not _clear(akr, q, collision_margin, margins, bool(resting)):
-        return q, False
-    return q, _converged(akr, q, tight, settings)
+        converged = ~stalled & (np.abs(R[:, : akr.chain_dim]).max(axis=1, initial=0.0) <= s.chain_tol)
+        converged[converged] = _goals_reached(akr, Q[converged], self.tight)
+        cols = self.cols
+        Ja = J[:, :, cols]
+        A = np.einsum("ski,skj->sij", Ja, Ja) + self.damping
+        g = np.einsum("ski,sk->si", Ja, R)
+        clear = np.ones(len(Q), bool)
+        if self.margin is not None:
+            near = ~stalled & (self.avoiding | converged)  # collisions are only pushed apart near a solution: cheaper
+            self.avoiding |= near
+            sel = np.flatnonzero(near)
+            if len(sel):
+                d, Jd, ids, rows = distance_rows_many(akr.compiled, Q[sel], self.margin + CLEARANCE_SLACK)
+                close = d < self.margins[ids]
+                if np.any(close):
+                    who = sel[rows[close]]
+                    clear[who] = False
+                    w = s.collision_weight
+                    Jc = w * Jd[close][:, cols]
+                    rc = w * (d[close] - self.margins[ids[close]])
+                    np.add.at(A, who, Jc[:, :, None] * Jc[:, None, :])
+                    np.add.at(g, who, Jc * rc[:, None])
+        self.iterations += 1
+        solved = clear & converged
+        step = ~(stalled | solved)  # the last iteration steps too: its result is judged as it stands
+        finished = ~step | (self.iterations >= s.max_iterations)
+        if np.any(step):
+            dq = -np.linalg.solve(A[step], g[step][..., None])[..., 0]
+            dq *= np.minimum(1.0, s.step_limit / np.maximum(1e-12, np.abs(dq).max(axis=1)))[:, None]
+            moved = Q[step]
+            moved[:, cols] += dq
+            Q[step] = _into(moved, self.heading, self.lo, self.hi)  # a full-turn heading wraps round; the rest clips
+        done = []
+        for k in np.flatnonzero(finished):
+            q = Q[k].copy()
+            done.append((int(self.tag[k]), q, bool(solved[k]) or self._last_chance(q)))
+        if done:
+            self._keep(~finished)
+        return done
+
+    def _last_chance(self, q: np.ndarray) -> bool:
+        """A seed that stopped without a solution: its last configuration decides."""
+        if self.margin is not None and not _clear(self.akr, q, self.margin, self.margins, self.relaxed):
+            return False
+        return _converged(self.akr, q, self.tight, self.settings)
+
+
+def _stacked_many(akr, Q: np.ndarray, goal) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_stacked` at every row of ``Q``: residuals (m, k) and Jacobians (m, k, nq)."""
+    terms = [_stacked(akr, q, goal) for q in Q]
+    return np.array([r for r, _ in terms]), np.array([J for _, J in terms])
+
+
+def _goals_reached(akr, Q: np.ndarray, goal) -> np.ndarray:
+    """:func:`goal_reached` at every row of ``Q``."""
+    return np.array([goal_reached(akr, q, goal) for q in Q], dtype=bool)
 
 
 def into_limits(akr, q) -> np.ndarray:
@@ -118,9 +218,10 @@ def _full_turn_heading(akr) -> int | None:
 
 
 def _into(q: np.ndarray, heading: int | None, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """:func:`into_limits` in place, the wrapping heading's index found once by the caller."""
+    """:func:`into_limits` in place (one configuration, or one per row), the wrapping
+    heading's index found once by the caller."""
     if heading is not None:
-        q[heading] = lo[heading] + np.mod(q[heading] - lo[heading], 2 * np.pi)
+        q[..., heading] = lo[heading] + np.mod(q[..., heading] - lo[heading], 2 * np.pi)
     np.clip(q, lo, hi, out=q)
     return q
 
@@ -142,9 +243,13 @@ def _converged(akr, q, goal, settings) -> bool:
     return goal_reached(akr, q, goal)
 
 
+#: base poses drawn at once by :func:`base_seeder` (one vectorised footprint test each)
+SEED_BLOCK = 16
+
+
 def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 fixed: dict[int, float] | None = None,
-                free_pose: Callable[[float, float, float], bool] | None = None,
+                free_pose: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
                 arm_spread: float | None = 0.3, tries: int = 100,
                 near: tuple[float, float, float] | None = None,
                 near_spread: tuple[float, float] = (0.3, 0.6),
@@ -152,8 +257,10 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
     floating base at any height within its limits, level), or
     (half of the seeds, when ``near`` is given) normally spread around the base pose
-    ``near``; in either case a pose ``free_pose`` accepts, when given (up to ``tries``
-    draws). The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
+    ``near``; in either case a pose ``free_pose`` accepts, when given: it maps base
+    positions (k, 2) and headings (k,) to a (k,) bool (``BaseFootprint.free_poses``); poses
+    are drawn :data:`SEED_BLOCK` at a time and the first free one kept, up to ``tries``
+    draws. The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
     [−π, π]), so that every IK branch (shoulder left or right, elbow up or down, wrist
     flipped) and targets far from the home pose (a handle at 0.3 m) are reached; the others
     at ``q_ref`` plus normal noise of ``arm_spread`` rad (uniform for all when None);
@@ -163,22 +270,35 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     byaw, bz = akr.base_dof("base_yaw"), akr.base_dof("base_z")
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
+    target = np.asarray(target_xy, dtype=float)
 
-    def draw(rng: np.random.Generator):
-        if near is not None and rng.random() < 0.5:  # around the carried-along base pose
-            xy = np.asarray(near[:2]) + rng.normal(0.0, near_spread[0], 2)
-            return xy, angles.wrap(near[2] + rng.normal(0.0, near_spread[1]))
-        r, a = rng.uniform(*reach), rng.uniform(-np.pi, np.pi)
-        xy = np.asarray(target_xy, dtype=float) + r * np.array([np.cos(a), np.sin(a)])
-        return xy, rng.uniform(-np.pi, np.pi)
+    def draw(rng: np.random.Generator, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """``k`` base poses: positions (k, 2) and headings (k,)."""
+        xy, yaw = np.empty((k, 2)), np.empty(k)
+        around = rng.random(k) < 0.5 if near is not None else np.zeros(k, bool)
+        n = int(around.sum())
+        if n:  # around the carried-along base pose
+            xy[around] = np.asarray(near[:2]) + rng.normal(0.0, near_spread[0], (n, 2))
+            yaw[around] = angles.wrap(near[2] + rng.normal(0.0, near_spread[1], n))
+        r, a = rng.uniform(*reach, k - n), rng.uniform(-np.pi, np.pi, k - n)
+        xy[~around] = target + r[:, None] * np.stack([np.cos(a), np.sin(a)], 1)
+        yaw[~around] = rng.uniform(-np.pi, np.pi, k - n)
+        return xy, yaw
+
+    def base_pose(rng: np.random.Generator) -> tuple[np.ndarray, float]:
+        if free_pose is None:
+            xy, yaw = draw(rng, 1)
+            return xy[0], float(yaw[0])
+        for start in range(0, tries, SEED_BLOCK):
+            xy, yaw = draw(rng, min(SEED_BLOCK, tries - start))
+            free = np.flatnonzero(free_pose(xy, yaw))
+            if len(free):
+                return xy[free[0]], float(yaw[free[0]])
+        return xy[-1], float(yaw[-1])  # none free: the last draw
 
     def seed(rng: np.random.Generator) -> np.ndarray:
         q = np.array(q_ref, dtype=float)
-        for _ in range(tries):
-            xy, yaw = draw(rng)
-            if free_pose is None or free_pose(xy[0], xy[1], yaw):
-                break
-        q[bx], q[by] = xy
+        (q[bx], q[by]), yaw = base_pose(rng)
         if byaw is not None:
             q[byaw] = yaw
         if bz is not None:  # a floating base: any height of its flight envelope
@@ -233,6 +353,14 @@ def _failure_cause(akr, q, goal, settings: IKSettings, margin: float) -> str:
     return COLLIDED + other.split("/")[0]
 
 
+#: IK seeds in flight at once while sampling goals (:func:`solve_ik_stream`): the numpy
+#: overhead of an iteration is shared by this many seeds
+SEEDS_IN_FLIGHT = 8
+#: seeds drawn at most beyond the first one not yet judged (in seed order): bounds the
+#: seeds solved in vain when sampling stops while a slow early seed is still iterating
+SEEDS_AHEAD = 2 * SEEDS_IN_FLIGHT
+
+
 def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Generator, *,
                                max_solutions: int, max_tries: int, collision_margin: float = 0.0,
                                settings: IKSettings = IKSettings(), deadline: Deadline | None = None,
@@ -245,27 +373,59 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
     ``accept(q)`` returns the empty string to keep a solution, else the cause it is
     rejected for. With ``patience``, sampling also stops after that many tries once
     ``enough`` solutions are found: where goals are rare, a few are worth more than the
-    time to find many."""
+    time to find many. The seeds are solved :data:`SEEDS_IN_FLIGHT` at a time but judged
+    in the order they were drawn, so the goals are those one seed after another would
+    find; taking them as they finish instead favours the seeds that converge fastest (on a
+    raised table, 1 of 8 pick-and-place plans of BL2 found a place goal against 4 of 8)."""
     out: list[np.ndarray] = []
     causes: Counter = Counter()
     tries, out_of_time = 0, False
-    while len(out) < max_solutions and tries < max_tries:
-        if patience and tries >= patience and len(out) >= max(1, enough):
-            break
-        if deadline is not None and deadline.expired():
-            out_of_time = True
-            break
-        tries += 1
-        q, ok = solve_ik(akr, goal, seeder(rng), settings, collision_margin=collision_margin, resting=resting)
-        if not ok:
-            causes[_failure_cause(akr, q, goal, settings, collision_margin)] += 1
-            continue
-        why = accept(q) if accept is not None else ""
-        if why:
-            causes[why] += 1
-            continue
-        out.append(q)
+
+    def seeds():
+        drawn = 0
+        while drawn < max_tries:
+            if deadline is not None and deadline.expired():
+                return
+            if drawn - tries >= SEEDS_AHEAD:
+                yield None  # an early seed is still being solved: no more until it is judged
+                continue
+            drawn += 1
+            yield seeder(rng)
+
+    def done() -> bool:
+        return len(out) >= max_solutions or bool(patience and tries >= patience and len(out) >= max(1, enough))
+
+    if max_solutions > 0:
+        stream = solve_ik_stream(akr, goal, seeds(), SEEDS_IN_FLIGHT, settings,
+                                 collision_margin=collision_margin, resting=resting)
+        for q, ok in _in_seed_order(stream):
+            tries += 1
+            why = "" if ok else _failure_cause(akr, q, goal, settings, collision_margin)
+            if not why and accept is not None:
+                why = accept(q)
+            if why:
+                causes[why] += 1
+            else:
+                out.append(q)
+            if done():
+                break
+            if deadline is not None and deadline.expired():
+                break
+        stream.close()
+    out_of_time = not done() and tries < max_tries and deadline is not None and deadline.expired()
     return out, GoalSampling(tries, len(out), dict(causes), out_of_time)
+
+
+def _in_seed_order(stream: Iterator[tuple[int, np.ndarray, bool]]) -> Iterator[tuple[np.ndarray, bool]]:
+    """The results of :func:`solve_ik_stream` in the order of their seeds, each as soon as
+    every earlier seed is done."""
+    waiting: dict[int, tuple[np.ndarray, bool]] = {}
+    following = 0
+    for k, q, ok in stream:
+        waiting[k] = (q, ok)
+        while following in waiting:
+            yield waiting.pop(following)
+            following += 1
 
 
 def weighted_distance(q_from: np.ndarray, q_to: np.ndarray, weights: np.ndarray) -> float:

@@ -148,7 +148,7 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
     ref = mp.q_start if ap.reference is None else ap.reference
-    seeder = base_seeder(mp.akr, ref, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free,
+    seeder = base_seeder(mp.akr, ref, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free_poses,
                          near=ap.carried_base)
 
     def next_request(q: np.ndarray):

@@ -87,8 +87,10 @@ def test_the_first_action_goes_on_with_its_next_goals_when_there_is_no_way_back(
     lines = []
     result = planner.plan(seed=0, progress=lines.append)
     assert result.success, result.failure_reason
-    assert "  backtrack 1: [1/2] pick-akr(drawer, handle) goes on to its next goals (6 left)" in lines
-    assert result.steps[0].info["goals_tried"] == 1  # on its second visit
+    back = lines.index("  backtrack 1: [1/2] pick-akr(drawer, handle) goes on to its next goals (6 left)")
+    assert any(line.startswith("[1/2] pick-akr(drawer, handle) ok") for line in lines[back:])
+    assert result.steps[0].info["backtracks"] == 1
+    assert result.steps[0].info["goals_tried"] <= 6  # of its second visit's goals only
 
 
 def test_backtracking_stops_at_its_count():

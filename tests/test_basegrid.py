@@ -243,8 +243,8 @@ def test_yaw_schedule_reports_a_gap_no_heading_fits():
 
 
 def test_the_footprint_fast_test_agrees_with_the_general_one():
-    """``BaseFootprint.free`` (all obstacles at once, the IK seeds' test) decides as
-    ``blocked`` does, for boxes at any yaw and discs."""
+    """``BaseFootprint.free`` and ``free_poses`` (all obstacles and poses at once, the IK
+    seeds' test) decide as ``blocked`` does, for boxes at any yaw and discs."""
     from smmp.basegrid import BaseFootprint, Disc2D
 
     rng = np.random.default_rng(3)
@@ -253,5 +253,7 @@ def test_the_footprint_fast_test_agrees_with_the_general_one():
                           else Box2D(tuple(rng.uniform(-3, 3, 2)), tuple(rng.uniform(0.02, 1.0, 2)),
                                      float(rng.uniform(-4, 4))) for _ in range(rng.integers(0, 8)))
         fp = BaseFootprint(obstacles, tuple(rng.uniform(0.2, 0.5, 2)))
-        for x, y, yaw in rng.uniform(-4, 4, (200, 3)):
-            assert fp.free(x, y, yaw) == (not fp.blocked(np.array([[x, y]]), yaw)[0])
+        poses = rng.uniform(-4, 4, (200, 3))
+        expected = [not fp.blocked(np.array([[x, y]]), yaw)[0] for x, y, yaw in poses]
+        assert [fp.free(x, y, yaw) for x, y, yaw in poses] == expected
+        assert fp.free_poses(poses[:, :2], poses[:, 2]).tolist() == expected

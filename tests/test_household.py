@@ -63,7 +63,7 @@ def test_the_trash_lies_where_the_base_does_not_fit_and_the_gripper_does_not_rea
     world = initial_world(problem, (1.5, 0.0, 0.0))
     ap = build_action_problem(problem, world, Action("pick-akr", "trash", "top"), PlanningSettings())
     mp = ap.problem
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, (0.3, 1.3), free_pose=mp.scene.footprint.free)
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, (0.3, 1.3), free_pose=mp.scene.footprint.free_poses)
     found, report = sample_goal_configurations(mp.akr, mp.goal, seeder, np.random.default_rng(0),
                                                max_solutions=1, max_tries=600, collision_margin=0.0)
     assert found == [], report.describe()

@@ -23,7 +23,7 @@ BUDGET = 10.0  # s per solve: generous, these problems solve in well under a sec
 def ik_goal(ap, seed=3):
     mp = ap.problem
     seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, (0.3, 1.0), ap.fixed,
-                         free_pose=lambda x, y, yaw: bool(mp.scene.grid.is_free(np.array([[x, y]]))[0]))
+                         free_pose=lambda xy, yaw: mp.scene.grid.is_free(xy))
     goals, _ = sample_goal_configurations(mp.akr, mp.goal, seeder, np.random.default_rng(seed),
                                           max_solutions=1, max_tries=300, collision_margin=0.02)
     assert goals, "fixture needs an IK goal configuration"

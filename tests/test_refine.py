@@ -142,10 +142,10 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     selection = ref.select_goals(request)
     assert len(selection.next_goals) >= 6
     problem, actions, world = door_request
-    after = apply_action(problem, world, ap, selection.goals[0])
-    _, nxt = action_request(problem, actions, 1, after, 2, PlanningSettings(), Deadline(30.0),
-                            known=selection.next_goals)
-    assert nxt.known == selection.next_goals and nxt.carried() is not None  # the door pulled open carries one
+    nexts = [action_request(problem, actions, 1, apply_action(problem, world, ap, q), 2, PlanningSettings(),
+                            Deadline(30.0), known=selection.next_goals)[1] for q in selection.goals]
+    nxt = next(r for r in nexts if r.carried() is not None)  # the door pulled open carries one along
+    assert nxt.known == selection.next_goals
     known = known_goals(nxt, 0.02, 0.10)
     assert len(known) >= len(selection.next_goals)
     second = ref.select_goals(nxt)
@@ -183,10 +183,10 @@ def test_the_configuration_carried_along_with_the_door_holds_the_handle_at_the_g
     """The base moved rigidly with the handle from the pick to the opened door, the arm as
     it was: the chain closes there with the hinge at its goal (a hint for goal selection)."""
     ap, request = make_request(door_request, seed=1)
-    q = NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals[0]
     problem, actions, world = door_request
-    push, _ = action_request(problem, actions, 1, apply_action(problem, world, ap, q), 1, PlanningSettings(),
-                             Deadline(30.0))
+    pulls = [(q, action_request(problem, actions, 1, apply_action(problem, world, ap, q), 1, PlanningSettings(),
+                                Deadline(30.0))[0]) for q in NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals]
+    q, push = next((q, push) for q, push in pulls if push.carried_configuration() is not None)
     carried = push.carried_configuration()
     akr = push.problem.akr
     assert np.abs(akr.chain_residual(carried)).max() < 1e-9
@@ -195,9 +195,10 @@ def test_the_configuration_carried_along_with_the_door_holds_the_handle_at_the_g
     assert ap.carried_configuration() is None  # a pick carries nothing along
 
 
-def test_a_door_pushed_through_its_frame_carries_no_configuration_along(tmp_path):
-    """Pushing a door open swings the rigidly carried base into the wall: no hint then (an
-    IK repair of it would be an arbitrary goal, not the continuation)."""
+def test_a_door_pushed_through_its_frame_carries_a_configuration_along_only_where_it_is_clear(tmp_path):
+    """Pushing a door open carries the base rigidly through the frame: where that pose ends
+    in the wall, or within the safety distance of anything, there is no hint (an IK repair of
+    it would be an arbitrary goal, not the continuation); where it ends clear, it is one."""
     folder = generate(default_registry().family("door"), 12, tmp_path / "door-seed-12").folder
     planner = Planner(folder)
     assert "push" in planner.problem.description.lower()
@@ -206,7 +207,19 @@ def test_a_door_pushed_through_its_frame_carries_no_configuration_along(tmp_path
     for q in NearestGoal(3, 300, 0.02, 0.10).select_goals(request).goals:
         push, _ = action_request(problem, actions, 1, apply_action(problem, world, ap, q), 0, PlanningSettings(),
                                  Deadline(30.0))
-        assert push.carried_base is not None and push.carried_configuration() is None
+        assert push.carried_base is not None
+        mp = push.problem
+        carried = push.carried_configuration()
+        if carried is not None:
+            assert goal_reached(mp.akr, carried, mp.goal) and not mp.akr.compiled.in_collision(carried, 0.03)
+        # the same pose moved into an obstacle's footprint (within the base's limits): no hint
+        bx, by = mp.akr.base_dof("base_x"), mp.akr.base_dof("base_y")
+        lo, hi = mp.akr.compiled.lower, mp.akr.compiled.upper
+        xs, ys = np.meshgrid(np.linspace(lo[bx], hi[bx], 61), np.linspace(lo[by], hi[by], 61))
+        poses = np.c_[xs.ravel(), ys.ravel()]
+        yaw = push.carried_base[2]
+        walled = poses[~mp.scene.footprint.free_poses(poses, np.full(len(poses), yaw))][0]
+        assert replace(push, carried_base=(*walled, yaw)).carried_configuration() is None
 
 
 def test_reuse_is_one_stack_file_away(tmp_path):

@@ -37,7 +37,7 @@ def _ik_goal(problem, world, action, seed):
     ap = build_action_problem(problem, world, action, PlanningSettings())
     mp = ap.problem
     start_xy = mp.q_start[mp.akr.base_dofs[:2]]
-    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free)
+    seeder = base_seeder(mp.akr, mp.q_start, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free_poses)
     found, _ = sample_goal_configurations(
         mp.akr, mp.goal, seeder, np.random.default_rng(seed), max_solutions=1, max_tries=100,
         collision_margin=0.02, accept=lambda q: "" if mp.scene.grid.reachable(start_xy, q[mp.akr.base_dofs[:2]]) else "base unreachable")

@@ -17,7 +17,7 @@ def door():
     pick = planner.action_problem(0, world)
     mp = pick.problem
     seeder = base_seeder(mp.akr, mp.q_start, pick.target_xy, (0.3, 1.0), pick.fixed,
-                         free_pose=lambda x, y, yaw: bool(mp.scene.grid.is_free(np.array([[x, y]]))[0]))
+                         free_pose=lambda xy, yaw: mp.scene.grid.is_free(xy))
     goals, _ = sample_goal_configurations(mp.akr, mp.goal, seeder, np.random.default_rng(3),
                                           max_solutions=1, max_tries=300, collision_margin=0.02)
     assert goals, "fixture needs a grasp configuration"
