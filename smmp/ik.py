@@ -69,15 +69,13 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
 CLEARANCE_SLACK = 1e-5
 
 
-def solve_ik_stream(akr, goal: TaskGoal, seeds: Iterator[np.ndarray | None], width: int,
+def solve_ik_stream(akr, goal: TaskGoal, seeds: Iterator[np.ndarray], width: int,
                     settings: IKSettings = IKSettings(), active: np.ndarray | None = None,
                     collision_margin: float | None = None,
                     resting: tuple[int, ...] = ()) -> Iterator[tuple[int, np.ndarray, bool]]:
     """:func:`solve_ik` from each of ``seeds``, ``width`` of them at a time: yields
     ``(k, q, ok)`` as the k-th seed (from 0) finishes, each as if solved alone (up to round-off); a
-    finished seed's place is taken by the next one, drawn only then. A None drawn from
-    ``seeds`` means "none for now": the seeds in flight iterate once before the next draw
-    (with none in flight, the stream ends). Stop iterating to stop.
+    finished seed's place is taken by the next one, drawn only then. Stop iterating to stop.
 
     Why several at once: one iteration of one seed is a few microseconds of pinocchio and
     coal but about a hundred of numpy overhead (the collision broad phase, the step's
@@ -97,7 +95,7 @@ def solve_ik_stream(akr, goal: TaskGoal, seeds: Iterator[np.ndarray | None], wid
         while len(flight) < width:
             q0 = next(seeds, None)
             if q0 is None:
-                break  # exhausted, or none for now
+                break
             flight.add(drawn, q0)
             drawn += 1
         if not len(flight):
@@ -354,11 +352,9 @@ def _failure_cause(akr, q, goal, settings: IKSettings, margin: float) -> str:
 
 
 #: IK seeds in flight at once while sampling goals (:func:`solve_ik_stream`): the numpy
-#: overhead of an iteration is shared by this many seeds
+#: overhead of an iteration is shared by this many seeds, and at most this many
+#: half-solved seeds are dropped when sampling stops
 SEEDS_IN_FLIGHT = 8
-#: seeds drawn at most beyond the first one not yet judged (in seed order): bounds the
-#: seeds solved in vain when sampling stops while a slow early seed is still iterating
-SEEDS_AHEAD = 2 * SEEDS_IN_FLIGHT
 
 
 def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Generator, *,
@@ -373,23 +369,20 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
     ``accept(q)`` returns the empty string to keep a solution, else the cause it is
     rejected for. With ``patience``, sampling also stops after that many tries once
     ``enough`` solutions are found: where goals are rare, a few are worth more than the
-    time to find many. The seeds are solved :data:`SEEDS_IN_FLIGHT` at a time but judged
-    in the order they were drawn, so the goals are those one seed after another would
-    find; taking them as they finish instead favours the seeds that converge fastest (on a
-    raised table, 1 of 8 pick-and-place plans of BL2 found a place goal against 4 of 8)."""
+    time to find many. The seeds are solved :data:`SEEDS_IN_FLIGHT` at a time and judged
+    as they finish, so ``tries`` counts finished solves and the goals favour the seeds that
+    converge fastest. Judging them in the order they were drawn instead (the goals one seed
+    after another finds) waits on slow seeds while later ones are solved in vain: it was
+    10–25 % slower on the shipped problems, the generated families and the long-horizon
+    scenes, at the same success (docs/benchmarks.md, "IK seeds eight at a time")."""
     out: list[np.ndarray] = []
     causes: Counter = Counter()
     tries, out_of_time = 0, False
 
     def seeds():
-        drawn = 0
-        while drawn < max_tries:
+        for _ in range(max_tries):
             if deadline is not None and deadline.expired():
                 return
-            if drawn - tries >= SEEDS_AHEAD:
-                yield None  # an early seed is still being solved: no more until it is judged
-                continue
-            drawn += 1
             yield seeder(rng)
 
     def done() -> bool:
@@ -398,7 +391,7 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
     if max_solutions > 0:
         stream = solve_ik_stream(akr, goal, seeds(), SEEDS_IN_FLIGHT, settings,
                                  collision_margin=collision_margin, resting=resting)
-        for q, ok in _in_seed_order(stream):
+        for _, q, ok in stream:
             tries += 1
             why = "" if ok else _failure_cause(akr, q, goal, settings, collision_margin)
             if not why and accept is not None:
@@ -414,18 +407,6 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
         stream.close()
     out_of_time = not done() and tries < max_tries and deadline is not None and deadline.expired()
     return out, GoalSampling(tries, len(out), dict(causes), out_of_time)
-
-
-def _in_seed_order(stream: Iterator[tuple[int, np.ndarray, bool]]) -> Iterator[tuple[np.ndarray, bool]]:
-    """The results of :func:`solve_ik_stream` in the order of their seeds, each as soon as
-    every earlier seed is done."""
-    waiting: dict[int, tuple[np.ndarray, bool]] = {}
-    following = 0
-    for k, q, ok in stream:
-        waiting[k] = (q, ok)
-        while following in waiting:
-            yield waiting.pop(following)
-            following += 1
 
 
 def weighted_distance(q_from: np.ndarray, q_to: np.ndarray, weights: np.ndarray) -> float:

@@ -1,11 +1,11 @@
-"""IK seeds solved several at a time: each exactly as if solved alone, and goals judged in
-the order their seeds were drawn."""
+"""IK seeds solved several at a time: each as if solved alone, goals taken as their solves
+finish."""
 
 import numpy as np
 import pytest
 
 from smmp.actions import PlanningSettings
-from smmp.ik import IKSettings, sample_goal_configurations, solve_ik, solve_ik_stream
+from smmp.ik import SEEDS_IN_FLIGHT, IKSettings, sample_goal_configurations, solve_ik, solve_ik_stream
 from smmp.motion import Deadline
 from smmp.orchestrator import action_request
 from smmp.planner import Planner
@@ -34,35 +34,17 @@ def test_seeds_in_flight_together_are_solved_as_if_alone(pick):
             assert np.allclose(q, alone[k][0], atol=1e-2)
 
 
-def test_a_none_seed_means_none_for_now(pick):
-    """The stream iterates the seeds in flight and asks again; it ends when the seeds do (or
-    when none is in flight to wait for)."""
-    mp, seeds = pick
-
-    def gappy():
-        for q0 in seeds[:4]:
-            yield q0
-            yield None
-
-    got = list(solve_ik_stream(mp.akr, mp.goal, gappy(), 8, collision_margin=0.02, resting=mp.resting_pairs))
-    assert sorted(k for k, _, _ in got) == [0, 1, 2, 3]
-
-
-def test_goals_are_those_of_one_seed_after_another(pick):
-    """Sampling keeps the first valid goals in the order the seeds were drawn, whichever
-    seed's solve finished first, and counts as tries exactly the seeds judged."""
+def test_goals_are_the_first_valid_solves_to_finish(pick):
+    """Sampling keeps the first valid goals as their solves finish (not in the order the
+    seeds were drawn) and counts the finished solves as tries."""
     mp, seeds = pick
     drawn = iter(seeds)
     goals, report = sample_goal_configurations(mp.akr, mp.goal, lambda rng: next(drawn), np.random.default_rng(0),
                                                max_solutions=3, max_tries=len(seeds), collision_margin=0.02,
                                                settings=IKSettings(), resting=mp.resting_pairs)
-    one_by_one = []
-    for k, q0 in enumerate(seeds):
-        q, ok = solve_ik(mp.akr, mp.goal, q0, collision_margin=0.02, resting=mp.resting_pairs)
-        if ok:
-            one_by_one.append((k, q))
-        if len(one_by_one) == 3:
-            break
-    assert len(goals) == 3 and report.tries == one_by_one[-1][0] + 1
-    for q, (_, expected) in zip(goals, one_by_one):
-        assert np.allclose(q, expected, atol=1e-2)
+    finished = list(solve_ik_stream(mp.akr, mp.goal, iter(seeds), SEEDS_IN_FLIGHT, collision_margin=0.02,
+                                    resting=mp.resting_pairs))
+    valid = [n for n, (_, _, ok) in enumerate(finished) if ok][:3]
+    assert len(goals) == 3 and report.solutions == 3 and report.tries == valid[-1] + 1
+    for q, n in zip(goals, valid):
+        assert np.array_equal(q, finished[n][1])
