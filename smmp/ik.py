@@ -372,9 +372,9 @@ def sample_goal_configurations(akr, goal: TaskGoal, seeder, rng: np.random.Gener
     time to find many. The seeds are solved :data:`SEEDS_IN_FLIGHT` at a time and judged
     as they finish, so ``tries`` counts finished solves and the goals favour the seeds that
     converge fastest. Judging them in the order they were drawn instead (the goals one seed
-    after another finds) waits on slow seeds while later ones are solved in vain: it was
-    10–25 % slower on the shipped problems, the generated families and the long-horizon
-    scenes, at the same success (docs/benchmarks.md, "IK seeds eight at a time")."""
+    after another finds) waits on slow seeds while later ones are solved in vain: at the
+    same success it was slower on the door, most generated families and the long-horizon
+    scenes and as fast on the drawer (docs/benchmarks.md, "IK seeds eight at a time")."""
     out: list[np.ndarray] = []
     causes: Counter = Counter()
     tries, out_of_time = 0, False
