@@ -184,8 +184,9 @@ def test_the_configuration_carried_along_with_the_door_holds_the_handle_at_the_g
     it was: the chain closes there with the hinge at its goal (a hint for goal selection)."""
     ap, request = make_request(door_request, seed=1)
     problem, actions, world = door_request
+    goals = NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals
     pulls = [(q, action_request(problem, actions, 1, apply_action(problem, world, ap, q), 1, PlanningSettings(),
-                                Deadline(30.0))[0]) for q in NearestGoal(4, 300, 0.02, 0.10).select_goals(request).goals]
+                                Deadline(30.0))[0]) for q in goals]
     q, push = next((q, push) for q, push in pulls if push.carried_configuration() is not None)
     carried = push.carried_configuration()
     akr = push.problem.akr
