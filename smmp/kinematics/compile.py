@@ -24,6 +24,7 @@ Jacobians and collision queries. Conventions:
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Iterable, Sequence
@@ -145,6 +146,20 @@ class CompiledModel:
         return [self.pair_names[k] for k in self.colliding_pair_ids(q, margin)]
 
 
+def _history_free(gd: pin.GeometryData) -> pin.GeometryData:
+    """``gd`` with GJK started from coal's default guess in every query, not from the
+    previous query of the same pair (pinocchio enables that cache): with it, a distance
+    depended on what had been asked before, in the last bits, and an IK seed iterated on
+    such distances could end at another solution (measured: the same seeds solved twice in
+    one process ended up to 4.9 rad apart). Without it, a query's answer is a function of the
+    configuration, and costs no measurable time more."""
+    with warnings.catch_warnings():  # deprecated in coal, yet set by pinocchio and still read
+        warnings.simplefilter("ignore", DeprecationWarning)
+        for req in [*gd.distanceRequests, *gd.collisionRequests]:
+            req.enable_cached_gjk_guess = False
+    return gd
+
+
 def compile_tree(tree: KinematicTree, root_pose=None, static: Iterable[StaticObstacle] = (),
                  disabled_pairs: Iterable[Sequence[str]] = (), self_collision: bool = True) -> CompiledModel:
     """Build the pinocchio/coal models of ``tree`` with its root link at ``root_pose``."""
@@ -200,7 +215,7 @@ def compile_tree(tree: KinematicTree, root_pose=None, static: Iterable[StaticObs
                              self_collision)
     for a, b in pairs:
         gm.addCollisionPair(pin.CollisionPair(a, b))
-    gd = pin.GeometryData(gm)
+    gd = _history_free(pin.GeometryData(gm))
     geom_joint = [link_joint.get(o, 0) for o in owner]
     pair_geoms = np.array(pairs, dtype=int).reshape(-1, 2)
     return CompiledModel(
