@@ -9,6 +9,7 @@ end of a trajectory.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -80,13 +81,24 @@ def grid_band(robot) -> tuple[float, float]:
 
 def base_grid(problem, footprint: "BaseFootprint"):
     """The occupancy grid of the base among the obstacle footprints of ``footprint``
-    (:func:`base_footprint`), obstacles inflated by the base's half width plus a clearance."""
+    (:func:`base_footprint`), obstacles inflated by the base's half width plus a clearance.
+
+    Built once per content: the worlds a look-ahead visits differ in where the robot and
+    the object it holds are, rarely in the footprints (a drawer's eight branches share one
+    grid), and a grid costs a few milliseconds of predicate over every cell."""
+    arena = problem.scene.arena
+    return _grid(footprint.obstacles, min(problem.robot.footprint) + GRID_CLEARANCE,
+                 (float(arena.x[0]), float(arena.y[0])), (float(arena.x[1]), float(arena.y[1])))
+
+
+@functools.lru_cache(maxsize=64)
+def _grid(obstacles: tuple, radius: float, lower: tuple[float, float], upper: tuple[float, float]):
+    """:func:`base_grid` by value (its connected components, computed on demand, are kept with it)."""
     from smmp.basegrid import OccupancyGrid, blocked_predicate
 
-    radius = min(problem.robot.footprint) + GRID_CLEARANCE
-    pred = blocked_predicate(footprint.obstacles, footprint=radius)
-    arena = problem.scene.arena
-    return OccupancyGrid.from_predicate((arena.x[0], arena.y[0]), (arena.x[1], arena.y[1]), pred, GRID_RESOLUTION)
+    grid = OccupancyGrid.from_predicate(lower, upper, blocked_predicate(obstacles, footprint=radius), GRID_RESOLUTION)
+    grid.blocked.setflags(write=False)  # shared by every problem of this content
+    return grid
 
 
 def base_footprint(problem, static) -> "BaseFootprint":
@@ -340,16 +352,13 @@ def _exempt_resting_contacts(robot, attachment, static, disabled, values, carrie
     pairs of the carried links (object, held tool) and obstacles already within ``margin``
     at the start — a door in its frame, a drawer in its cabinet, a stick on its stand: the
     allowed-collision rule."""
-    from smmp.kinematics.collision import pair_distances
-
     disabled = list(disabled)
     akr = build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=disabled)
     q_start = akr.named_q(values)
     if not carried_links:
         return akr, q_start
-    res = pair_distances(akr.compiled, q_start)
-    touching = akr.compiled.static_pair_mask(carried_links) & (np.asarray(res.distance) < margin)
-    exempt = [akr.compiled.pair_names[k] for k in np.flatnonzero(touching)]
+    close = close_pairs(akr.compiled, q_start, margin).pair_ids
+    exempt = [akr.compiled.pair_names[k] for k in close[akr.compiled.static_pair_mask(carried_links)[close]]]
     if not exempt:
         return akr, q_start
     return build_robot_akr(robot, obj=attachment, static=static, disabled_pairs=disabled + exempt), q_start
