@@ -281,28 +281,40 @@ class OccupancyGrid:
         """Cell for a start/goal point: its own cell if free, else the nearest free cell
         centre within ``snap_radius`` (see the module docstring). Returns
         ``(cell or None, snapped)``."""
-        xy = np.asarray(xy, float).reshape(2)
-        c = self.cell_of(xy)
-        if self.inside(c) and not self.blocked[c[0], c[1]]:
+        xy = np.asarray(xy, float).reshape(1, 2)
+        c = self.cell_of(xy[0])
+        if self.inside(c) and not self.blocked[c[0], c[1]]:  # the common case, without the window
             return (int(c[0]), int(c[1])), False
+        cells, found, snapped = self.snap_many(xy, snap_radius)
+        if not found[0]:
+            return None, True
+        return (int(cells[0, 0]), int(cells[0, 1])), bool(snapped[0])
+
+    def snap_many(self, xy, snap_radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`snap` of each of ``xy`` (k, 2) at once: cells (k, 2), whether one was
+        found (k,) and whether it was snapped (k,). Of equally near cells the lowest index
+        (row, then column) is taken."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        own = self.cell_of(xy)
+        cells, snapped = own.copy(), ~self.is_free(xy)
+        found = ~snapped
+        if not np.any(snapped):
+            return cells, found, snapped
         r = int(math.ceil(snap_radius / self.resolution)) + 1
-        lo = np.maximum(c - r, 0)
-        hi = np.minimum(c + r + 1, np.asarray(self.shape))
-        if np.any(hi <= lo):
-            return None, True
-        ii, jj = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]), indexing="ij")
-        cand = np.stack([ii.ravel(), jj.ravel()], 1)
-        free = ~self.blocked[cand[:, 0], cand[:, 1]]
-        cand = cand[free]
-        if cand.size == 0:
-            return None, True
-        d = np.linalg.norm(self.centre_of(cand) - xy, axis=1)
-        ok = d <= snap_radius + 1e-12
-        if not np.any(ok):
-            return None, True
-        cand, d = cand[ok], d[ok]
-        k = np.lexsort((cand[:, 1], cand[:, 0], d))[0]  # nearest, ties to lowest index
-        return (int(cand[k, 0]), int(cand[k, 1])), True
+        span = np.arange(-r, r + 1)
+        offsets = np.stack(np.meshgrid(span, span, indexing="ij"), -1).reshape(-1, 2)  # rows, then columns
+        idx = np.flatnonzero(snapped)
+        cand = own[idx, None, :] + offsets[None]  # (m, window, 2), each row's cells in index order
+        ok = self.inside(cand)
+        safe = np.where(ok[..., None], cand, 0)
+        ok &= ~self.blocked[safe[..., 0], safe[..., 1]]
+        d = np.linalg.norm(self.centre_of(cand) - xy[idx, None, :], axis=2)
+        ok &= d <= snap_radius + 1e-12
+        best = np.argmin(np.where(ok, d, np.inf), axis=1)  # the first of equals: the lowest index
+        hit = ok[np.arange(len(idx)), best]
+        cells[idx] = cand[np.arange(len(idx)), best]
+        found[idx] = hit
+        return cells, found, snapped
 
     # ---- connectivity ----------------------------------------------------------------
 
@@ -325,6 +337,18 @@ class OccupancyGrid:
             return False
         lab = self.labels
         return bool(lab[ca] == lab[cb])
+
+    def reachable_many(self, a, xy, snap_radius: float = 0.3) -> np.ndarray:
+        """``(k,)`` bool: :meth:`reachable` from ``a`` to each of ``xy`` (k, 2), at once."""
+        ca, _ = self.snap(a, snap_radius)
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        if ca is None:
+            return np.zeros(len(xy), bool)
+        cells, found, _ = self.snap_many(xy, snap_radius)
+        lab = self.labels
+        out = np.zeros(len(xy), bool)
+        out[found] = lab[cells[found, 0], cells[found, 1]] == lab[ca]
+        return out
 
 
 # --------------------------------------------------------------------------------------

@@ -56,7 +56,14 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     With ``collision_margin``, pairs closer than it join the least-squares problem as
     hinge rows pushing them apart (weight ``collision_weight``); a solution must then be
     clear of every pair by the margin as well — but ``resting`` pairs (a placed object on
-    its support) by 0 only. :func:`solve_ik_stream` with one seed.
+    its support) by 0 only. The base's pairs with static obstacles are pushed apart from
+    the first iteration, every other pair only near a solution (once the goal is reached
+    in collision): left to the end, a base pulled into a table stayed there, while the
+    arm could have reached the goal from beside it (on the drawer's opening 633 of 786
+    seeds reached the goal with the base against a table and 84 of them got out; with the
+    base kept out, 442 seeds gave as many goals). So a seed must start where its base can
+    end: :func:`smmp.orchestrator.action_request` seeds only base poses the grid reaches.
+    :func:`solve_ik_stream` with one seed.
     """
     for _, q, ok in solve_ik_stream(akr, goal, iter([q0]), 1, settings, active, collision_margin, resting):
         return q, ok
@@ -111,6 +118,7 @@ class _Flight:
         self.akr, self.goal, self.settings = akr, goal, settings
         self.margin, self.margins, self.relaxed = margin, margins, relaxed
         self.tight = _tight(goal, settings.goal_margin)
+        self.base_pairs = c.static_pair_mask({akr.base_link})
         self.heading, self.lo, self.hi = _full_turn_heading(akr), c.lower, c.upper
         self.cols = np.flatnonzero(np.ones(c.nq, bool) if active is None else np.asarray(active, bool))
         self.damping = settings.damping * np.eye(len(self.cols))
@@ -151,11 +159,12 @@ class _Flight:
         g = np.einsum("ski,sk->si", Ja, R)
         clear = np.ones(len(Q), bool)
         if self.margin is not None:
-            near = ~stalled & (self.avoiding | converged)  # collisions are only pushed apart near a solution: cheaper
+            near = ~stalled & (self.avoiding | converged)
             self.avoiding |= near
-            sel = np.flatnonzero(near)
-            if len(sel):
-                d, Jd, ids, rows = distance_rows_many(akr.compiled, Q[sel], self.margin + CLEARANCE_SLACK)
+            sel = np.flatnonzero(~stalled)
+            if len(sel):  # the base against the static scene all the way, every pair near a solution
+                among = np.where(near[sel, None], True, self.base_pairs)
+                d, Jd, ids, rows = distance_rows_many(akr.compiled, Q[sel], self.margin + CLEARANCE_SLACK, among)
                 close = d < self.margins[ids]
                 if np.any(close):
                     who = sel[rows[close]]

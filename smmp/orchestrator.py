@@ -23,7 +23,7 @@ from smmp.ik import base_seeder
 from smmp.kinematics.akr import build_robot_akr
 from smmp.kinematics.collision import close_pairs
 from smmp.metrics import arm_effort, base_effort
-from smmp.motion import Deadline, Failure, MotionQuery, MotionResult, Trajectory
+from smmp.motion import Deadline, Failure, MotionProblem, MotionQuery, MotionResult, Trajectory
 from smmp.refine import GoalRequest, GoalSelection
 from smmp.validate import validate
 from smmp.world import WorldState, base_pose_values, initial_world, static_geometry
@@ -131,6 +131,25 @@ def sample_start(problem, rng: np.random.Generator) -> tuple[float, float, float
     raise SmmpError(f"{problem.scene_file}: start: no collision-free base pose found in {START_TRIES} samples")
 
 
+def _seed_pose_test(mp: MotionProblem):
+    """Which base poses may seed IK: the base box overlaps no obstacle and the grid
+    reaches it from the start. The IK keeps the base out of the static obstacles all the
+    way (:func:`smmp.ik.solve_ik`), so a seed in a region the start does not reach can only
+    end there, where no goal is accepted (:func:`smmp.refine.candidate_goals`): on the
+    door, such seeds (behind the end wall) gave 2 goals in 44 tries."""
+    footprint, grid = mp.scene.footprint, mp.scene.grid
+    if grid is None:
+        return footprint.free_poses
+    start = mp.q_start[mp.akr.base_dofs[:2]]
+
+    def test(xy: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+        free = footprint.free_poses(xy, yaw)
+        free[free] = grid.reachable_many(start, xy[free])
+        return free
+
+    return test
+
+
 def action_request(problem, actions: Sequence[Action], i: int, world: WorldState, seed: int,
                    settings: PlanningSettings, deadline: Deadline, depth: int = 0, draw: int = 0,
                    known: tuple[np.ndarray, ...] = ()):
@@ -148,7 +167,7 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
     ap = build_action_problem(problem, world, actions[i], settings)
     mp = ap.problem
     ref = mp.q_start if ap.reference is None else ap.reference
-    seeder = base_seeder(mp.akr, ref, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=mp.scene.footprint.free_poses,
+    seeder = base_seeder(mp.akr, ref, ap.target_xy, ap.seed_reach, ap.fixed, free_pose=_seed_pose_test(mp),
                          near=ap.carried_base)
 
     def next_request(q: np.ndarray):

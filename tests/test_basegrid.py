@@ -257,3 +257,22 @@ def test_the_footprint_fast_test_agrees_with_the_general_one():
         expected = [not fp.blocked(np.array([[x, y]]), yaw)[0] for x, y, yaw in poses]
         assert [fp.free(x, y, yaw) for x, y, yaw in poses] == expected
         assert fp.free_poses(poses[:, :2], poses[:, 2]).tolist() == expected
+
+
+def test_many_points_snap_and_reach_as_one_at_a_time():
+    """``snap_many`` and ``reachable_many`` (IK seeds are tested 16 at a time) answer what
+    ``snap`` and ``reachable`` answer for each point, inside the grid and beyond its edge."""
+    rng = np.random.default_rng(11)
+    obstacles = [Box2D(tuple(rng.uniform(0.5, 5.5, 2)), tuple(rng.uniform(0.1, 1.0, 2)), float(rng.uniform(0, np.pi)))
+                 for _ in range(10)]
+    grid = OccupancyGrid.from_predicate(LOWER, UPPER, blocked_predicate(obstacles, 0.15), resolution=0.15)
+    points = rng.uniform([-0.5, -0.5], [6.5, 4.5], (400, 2))
+    start = next(p for p in points if grid.snap(p, 0.3)[0] is not None)
+    cells, found, snapped = grid.snap_many(points, 0.3)
+    for p, c, f, s in zip(points, cells, found, snapped):
+        one, was = grid.snap(p, 0.3)
+        assert f == (one is not None) and s == was
+        if f:
+            assert tuple(c) == one
+    np.testing.assert_array_equal(grid.reachable_many(start, points), [grid.reachable(start, p) for p in points])
+    assert 0 < found.sum() < len(points) and 0 < snapped.sum()  # both sides exercised

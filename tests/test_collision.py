@@ -167,6 +167,23 @@ def test_many_configurations_at_once_equal_one_at_a_time(model):
         np.testing.assert_allclose(J[sel], J1, atol=1e-9)
 
 
+def test_a_query_among_some_pairs_returns_exactly_those_of_the_full_query(model):
+    """``among`` (one mask for all configurations, or one per configuration) restricts the
+    answer to those pairs and changes nothing else."""
+    from smmp.kinematics.collision import distance_rows_many
+
+    Q = np.array(random_configurations(model, 30, seed=5))
+    rng = np.random.default_rng(0)
+    d, J, ids, rows = distance_rows_many(model, Q, 0.3)
+    for among in (rng.random(len(model.pair_names)) < 0.5, rng.random((len(Q), len(model.pair_names))) < 0.5):
+        ds, Js, idss, rowss = distance_rows_many(model, Q, 0.3, among)
+        keep = among[ids] if among.ndim == 1 else among[rows, ids]
+        np.testing.assert_array_equal(idss, ids[keep])
+        np.testing.assert_array_equal(rowss, rows[keep])
+        np.testing.assert_allclose(ds, d[keep], atol=1e-12)
+        np.testing.assert_allclose(Js, J[keep], atol=1e-12)
+
+
 def shapes_tree() -> KinematicTree:
     """One moving link of every shape kind (box, cylinder, capsule, sphere) on an arm."""
     from smmp.kinematics.tree import Cylinder

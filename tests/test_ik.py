@@ -48,3 +48,25 @@ def test_goals_are_the_first_valid_solves_to_finish(pick):
     assert len(goals) == 3 and report.solutions == 3 and report.tries == valid[-1] + 1
     for q, n in zip(goals, valid):
         assert np.array_equal(q, finished[n][1])
+
+
+@pytest.mark.parametrize("name", ["door_corridor", "kitchen_drawer"])
+def test_seeds_start_where_the_base_can_end(name):
+    """IK keeps the base out of the static obstacles all the way, so every action's seeds
+    put it only where the grid reaches from the action's start (door: not behind the
+    end wall), with the box clear of every footprint."""
+    from smmp.actions import apply_action
+
+    planner = Planner(name)
+    problem, actions, world = planner.problem, planner.task_plan().actions, planner.initial_world(seed=0)
+    for i in range(len(actions)):
+        ap, request = action_request(problem, actions, i, world, 0, PlanningSettings(), Deadline(30.0))
+        mp, rng = ap.problem, np.random.default_rng(i)
+        base = mp.akr.base_dofs
+        seeds = np.array([request.seeder(rng) for _ in range(64)])
+        start = mp.q_start[base[:2]]
+        assert mp.scene.grid.reachable_many(start, seeds[:, base[:2]]).all()
+        assert mp.scene.footprint.free_poses(seeds[:, base[:2]], seeds[:, base[2]]).all()
+        goals, _ = sample_goal_configurations(mp.akr, mp.goal, request.seeder, rng, max_solutions=1, max_tries=200,
+                                              collision_margin=0.02, resting=mp.resting_pairs)
+        world = apply_action(problem, world, ap, goals[0])

@@ -118,12 +118,14 @@ class _BroadPhase:
             lb[:, self.self_pairs] = np.sqrt(np.einsum("mki,mki->mk", dc, dc)) - self.m_r
         return lb
 
-    def candidates(self, H: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    def candidates(self, H: np.ndarray, margin: float, among: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """``(rows, pairs)``: every (configuration, pair) whose lower bound is below ``margin``,
-        configurations in order, pairs ascending within each. The bounds are bounds of the
-        distance between separated shapes, not of a penetration depth: a pair closer than a
-        negative margin is any pair in contact."""
-        return np.nonzero(self.lower_bounds(H) < max(margin, 0.0) + 1e-9)
+        configurations in order, pairs ascending within each; only pairs ``among`` (a bool
+        mask over the pairs, or one per configuration) when given. The bounds are bounds of
+        the distance between separated shapes, not of a penetration depth: a pair closer
+        than a negative margin is any pair in contact."""
+        below = self.lower_bounds(H) < max(margin, 0.0) + 1e-9
+        return np.nonzero(below if among is None else below & among)
 
 
 def _box_gap(p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -185,9 +187,11 @@ def pair_distances(c: CompiledModel, q, pair_ids=None) -> PairDistances:
     return _exact(c, ids)
 
 
-def _close(c: CompiledModel, Q: np.ndarray, margin: float) -> tuple[np.ndarray, PairDistances, np.ndarray]:
+def _close(c: CompiledModel, Q: np.ndarray, margin: float,
+           among: np.ndarray | None = None) -> tuple[np.ndarray, PairDistances, np.ndarray]:
     """``(rows, pairs, J)``: every pair below ``margin`` at every row of ``Q`` (its row of
-    ``Q`` in ``rows``, rows in order, pairs ascending within a row) and its Jacobian row.
+    ``Q`` in ``rows``, rows in order, pairs ascending within a row) and its Jacobian row;
+    only pairs ``among`` when given (see :meth:`_BroadPhase.candidates`).
 
     The broad phase bounds every pair at every configuration at once (numpy); coal then
     computes (C++, one call per candidate) and Python reads only the candidates, witness
@@ -195,7 +199,7 @@ def _close(c: CompiledModel, Q: np.ndarray, margin: float) -> tuple[np.ndarray, 
     over all of them (:func:`_jacobian_rows`).
     """
     bp = _broadphase(c)
-    rows, pairs = bp.candidates(bp.poses(c, Q), margin)
+    rows, pairs = bp.candidates(bp.poses(c, Q), margin, among)
     if len(rows) == 0:
         return np.zeros(0, dtype=int), _empty(), np.zeros((0, c.nq))
     model, data, gm, gd = c.model, c.data, c.geom_model, c.geom_data
@@ -283,10 +287,11 @@ def distance_rows(c: CompiledModel, q, margin: float):
     return res.distance, J, res.pair_ids
 
 
-def distance_rows_many(c: CompiledModel, Q, margin: float):
+def distance_rows_many(c: CompiledModel, Q, margin: float, among: np.ndarray | None = None):
     """:func:`distance_rows` at every row of ``Q`` (m, nq) in one call: ``(d, J, pair_ids,
     rows)``, each entry's row of ``Q`` in ``rows`` (rows in order, pairs ascending within
-    one). The broad phase runs once for all of them and the Jacobian rows are one numpy
-    expression, so this is much cheaper than ``m`` single calls."""
-    rows, res, J = _close(c, np.asarray(Q, dtype=float).reshape(-1, c.nq), margin)
+    one); only pairs ``among`` (a bool mask over the pairs, or one row of it per
+    configuration) when given. The broad phase runs once for all of them and the Jacobian
+    rows are one numpy expression, so this is much cheaper than ``m`` single calls."""
+    rows, res, J = _close(c, np.asarray(Q, dtype=float).reshape(-1, c.nq), margin, among)
     return res.distance, J, res.pair_ids, rows
