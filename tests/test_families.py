@@ -150,6 +150,17 @@ def test_compare_on_generated_scenes_writes_the_family_table(tmp_path):
     assert files_of(out / "problems") == before
 
 
+def test_the_figures_pool_a_family_s_scenes_into_one_problem():
+    """Generated scenes are drawn family by family (one panel row per family, not per
+    scene); shipped problems keep their own."""
+    from smmp.commands.compare import by_family
+
+    rows = [{"problem": "drawer-seed-0", "x": 1}, {"problem": "drawer-seed-1", "x": 2}, {"problem": "door_corridor"}]
+    assert by_family(rows, {"drawer-seed-0": "drawer", "drawer-seed-1": "drawer"}) == [
+        {"problem": "drawer family", "x": 1}, {"problem": "drawer family", "x": 2}, {"problem": "door_corridor"}]
+    assert rows[0]["problem"] == "drawer-seed-0"  # the rows themselves are left as they are
+
+
 def test_a_bad_generated_spec_is_one_line(tmp_path):
     status, _, err = run_cli("compare", "--problems", "generated:door", "--out", str(tmp_path))
     assert status == 2 and "expected generated:FAMILY:N" in err and len(err.strip().splitlines()) == 1

@@ -160,6 +160,13 @@ def cumulative_lines(rows: list[dict]) -> list[dict]:
     return lines
 
 
+def by_family(rows: list[dict], family_of: dict[str, str]) -> list[dict]:
+    """The rows as the figures draw them: the scenes of a generated family pooled under one
+    problem, ``FAMILY family`` (the families table has them family by family too). One
+    panel per scene made 160 generated scenes a 7 MB figure that took minutes to draw."""
+    return [{**r, "problem": f"{family_of[r['problem']]} family"} if r["problem"] in family_of else r for r in rows]
+
+
 def run(args) -> int:
     from smmp.benchmark import (SUMMARY_FIELDS, TRIAL_FIELDS, Trial, config_hash, format_table, load_rows, row_key,
                                 run_benchmark, stderr_progress, summarise, trial_config, trial_line)
@@ -249,7 +256,8 @@ def run(args) -> int:
         print(families)
         write_atomic(out / "families.md", families + "\n")
     write_atomic(out / "cumulative_success.csv", csv_text(CUMULATIVE_FIELDS, cumulative_lines(rows)))
-    figs = comparison_figure(rows, out / "comparison") + cumulative_success_figure(rows, out / "cumulative_success")
+    plotted = by_family(rows, family_of)
+    figs = comparison_figure(plotted, out / "comparison") + cumulative_success_figure(plotted, out / "cumulative_success")
     print(f"results in {out}/ (trials.jsonl, trials.csv, summary.csv, summary.md, cumulative_success.csv, "
           f"{'families.md, ' if family_of else ''}{', '.join(p.name for p in figs)})"
           + (f"; OMPL benchmark database {args.ompl_db}" if args.ompl_db else ""))
