@@ -147,15 +147,18 @@ class CompiledModel:
 
 
 def _history_free(gd: pin.GeometryData) -> pin.GeometryData:
-    """``gd`` with GJK started from coal's default guess in every query, not from the
-    previous query of the same pair (pinocchio enables that cache): with it, a distance
+    """``gd`` with GJK started from coal's default guess in every distance query, not from
+    the previous query of the same pair (pinocchio enables that cache): with it, a distance
     depended on what had been asked before, in the last bits, and an IK seed iterated on
     such distances could end at another solution (measured: the same seeds solved twice in
-    one process ended up to 4.9 rad apart). Without it, a query's answer is a function of the
-    configuration, and costs no measurable time more."""
+    one process ended up to 4.9 rad apart); without it, a distance is a function of the
+    configuration, at no measurable cost to the distance queries. Collision queries keep
+    the cache: their answer is a yes or no that the guess does not change away from
+    contact, and on a densely sampled path (the validator's) the cache made them 1.35x
+    faster."""
     with warnings.catch_warnings():  # deprecated in coal, yet set by pinocchio and still read
         warnings.simplefilter("ignore", DeprecationWarning)
-        for req in [*gd.distanceRequests, *gd.collisionRequests]:
+        for req in gd.distanceRequests:
             req.enable_cached_gjk_guess = False
     return gd
 
