@@ -59,9 +59,9 @@ def solve_ik(akr, goal: TaskGoal, q0: np.ndarray, settings: IKSettings = IKSetti
     its support) by 0 only. The base's pairs with static obstacles are pushed apart from
     the first iteration, every other pair only near a solution (once the goal is reached
     in collision): left to the end, a base pulled into a table stayed there, while the
-    arm could have reached the goal from beside it (on the drawer's opening 633 of 786
-    seeds reached the goal with the base against a table and 84 of them got out; with the
-    base kept out, 442 seeds gave as many goals). So a seed must start where its base can
+    arm could have reached the goal from beside it (over four kitchen_drawer plans, 633 of
+    786 seeds reached the goal with the base against a table and 84 of them got out; with
+    the base kept out, 442 seeds gave as many goals). So a seed must start where its base can
     end: :func:`smmp.orchestrator.action_request` seeds only base poses the grid reaches.
     :func:`solve_ik_stream` with one seed.
     """
