@@ -140,7 +140,7 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10, reuse=True)
     problem, actions, world = door_request
     # a pick goal the base can follow the handle from (the door pulled open carries a configuration
-    # along), in a world where the hints are enough goals (a hint from another branch's world can
+    # along), in a world where every hint is a goal again (a hint from another branch's world can
     # fail here: the grasp differs within its tolerance, and a joint at its limit cannot follow)
     for seed in range(8):
         ap, request = make_request(door_request, seed=seed)
@@ -148,12 +148,14 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
         assert len(selection.next_goals) >= 6
         nexts = [action_request(problem, actions, 1, apply_action(problem, world, ap, q), seed, PlanningSettings(),
                                 Deadline(30.0), known=selection.next_goals)[1] for q in selection.goals]
-        nxt = next((r for r in nexts if r.carried() is not None and len(known_goals(r, 0.02, 0.10)) >= 6), None)
+        nxt = next((r for r in nexts if r.carried() is not None
+                    and len(known_goals(r, 0.02, 0.10)) >= len(selection.next_goals)), None)
         if nxt is not None:
             break
     assert nxt is not None
     assert nxt.known == selection.next_goals
     known = known_goals(nxt, 0.02, 0.10)
+    assert len(known) >= len(selection.next_goals)
     second = ref.select_goals(nxt)
     assert second.info["known"] == len(known)
     assert second.info["sampling"].startswith("0 tries")
