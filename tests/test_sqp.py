@@ -382,21 +382,6 @@ def test_qpsolvers_backends_solve_the_same_sqp_as_piqp():
     assert r.feasible and np.max(np.abs(r.x.reshape(20, -1)[1] - x0.reshape(20, -1)[1])) < 1e-6
 
 
-def test_piqps_looser_duality_gap_reaches_the_same_solution():
-    """The duality gap PIQP is held to (``qp_gap_eps``) is loose next to PIQP's own 1e-8,
-    yet the SQP ends where it does with PIQP's default: steps are judged by the merit at
-    the point the QP returns, never by the QP's objective."""
-    from smmp.optim import bench_sqp
-
-    problem, x0 = bench_sqp.build_problem(20)
-    tight = solve_sqp(problem, x0, SQPSettings(qp_solver="piqp", qp_gap_eps=1e-9))
-    loose = solve_sqp(problem, x0, SQPSettings(qp_solver="piqp"))
-    assert tight.converged and loose.converged and loose.feasible
-    assert loose.cost == pytest.approx(tight.cost, rel=1e-3)
-    with pytest.raises(ValueError, match="qp_gap_eps"):
-        SQPSettings(qp_gap_eps=0.0)
-
-
 @pytest.mark.parametrize("name, fragment", [
     ("gurobi", "'gurobi' is not one of: piqp, osqp, qpsolvers:NAME"),
     ("qpsolvers:nosuch", "qpsolvers has no solver 'nosuch'; it knows: clarabel,"),

@@ -272,12 +272,6 @@ class SQPSettings:
     qp_eps_abs: float = 1e-3
     qp_eps_rel: float = 1e-3
     qp_max_iter: int = 4000
-    # PIQP's duality-gap test (absolute and relative), which PIQP otherwise holds to 1e-8
-    # and 1e-9 whatever the residual tolerances: a step's merit is always evaluated at the
-    # returned x, so the QP's objective need only be exact well below the loop's stopping
-    # test (min_approx_improve, min_approx_improve_frac times the merit). 1e-5 took about
-    # two thirds of the interior-point iterations of PIQP's default on door and drawer QPs.
-    qp_gap_eps: float = 1e-5
     qp_polish: bool = False
     osqp_settings: dict = field(default_factory=dict)  # solver-specific settings, passed as given (OSQP.setup, PIQP, qpsolvers)
     qp_solver: str = "osqp"  # or "piqp" (see _PIQPQP), or "qpsolvers:NAME" (see _QpsolversQP, qp_solver_problem)
@@ -293,8 +287,6 @@ class SQPSettings:
             raise ValueError("SQPSettings: need penalty_initial > 0 and penalty_increase > 1")
         if self.max_iterations < 1:
             raise ValueError("SQPSettings: max_iterations must be >= 1")
-        if not self.qp_gap_eps > 0:
-            raise ValueError("SQPSettings: qp_gap_eps must be > 0")
         problem = qp_solver_problem(self.qp_solver)
         if problem:
             raise ValueError(f"SQPSettings: qp_solver {problem}")
@@ -763,7 +755,6 @@ class _PIQPQP(_SplitQP):
             st.eps_abs = s.qp_eps_abs
             st.eps_rel = s.qp_eps_rel
             st.max_iter = min(int(s.qp_max_iter), 250)
-            st.eps_duality_gap_abs = st.eps_duality_gap_rel = s.qp_gap_eps
             for k, v in s.osqp_settings.items():  # solver-specific settings, passed as given
                 setattr(st, k, v)
             self.solver.setup(self._Pfull, self.q.copy(), None, None, G, l, u, xl, xu)
