@@ -136,8 +136,10 @@ def test_random_order_is_a_seeded_shuffle_of_the_same_key_configurations(door_re
 
 def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     """The window refiner's selection carries the valid goals it sampled for the next action;
-    given them as ``known``, the next action's own layer samples nothing more (``reuse``)."""
-    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10, reuse=True)
+    given them as ``known``, the next action's own layer samples nothing more (``reuse``).
+    A window of 2: the opening's layer is then not the window's last, so it is sampled in
+    every pick's world (the last layer skips worlds that cannot lead the best chain)."""
+    ref = WindowRefiner(2, 6, 4, 300, 0.02, 0.10, reuse=True)
     problem, actions, world = door_request
     # a pick goal the base can follow the handle from (the door pulled open carries a configuration
     # along), in a world where every hint is a goal again (a hint from another branch's world can
@@ -161,10 +163,57 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     assert second.info["sampling"].startswith("0 tries")
     assert all(goal_reached(nxt.problem.akr, q, nxt.problem.goal) for q in second.goals)
     # without reuse (the default) nothing is handed on and hints are ignored: it samples as before
-    plain = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    plain = WindowRefiner(2, 6, 4, 300, 0.02, 0.10)
     assert plain.select_goals(make_request(door_request, seed=seed)[1]).next_goals == ()
     again = plain.select_goals(nxt)
     assert again.info["known"] == 0 and not again.info["sampling"].startswith("0 tries")
+
+
+def asking(request):
+    """``request`` with a ``next_request`` that records the configurations it is asked for."""
+    asked = []
+
+    def next_request(q):
+        asked.append(np.array(q))
+        return request.next_request(q)
+
+    return replace(request, next_request=next_request), asked
+
+
+def test_the_last_layer_skips_worlds_whose_chain_already_costs_more_than_the_best(door_request):
+    """Branch and bound in the window's last layer: a world is not sampled once a complete
+    chain costs no more than the chain ending at it; without a bound every world is."""
+    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    ap, request = make_request(door_request, seed=1)
+    first = ref._layer(request)[0]
+    assert len(first) >= 3
+    wrapped, asked = asking(request)
+    ref._pooled_layer(wrapped, first, np.array([0.0] + [1e9] * (len(first) - 1)))
+    assert len(asked) == 1 and np.array_equal(asked[0], first[0])
+    ref._pooled_layer(wrapped, first, np.array([1e9] * (len(first) - 1) + [0.0]))
+    assert len(asked) == 2 and np.array_equal(asked[1], first[-1])  # the cheapest first
+    asked.clear()
+    ref._pooled_layer(wrapped, first)
+    assert len(asked) == len(first)
+
+
+def test_the_worlds_a_selection_skips_cost_more_than_those_it_samples(door_request):
+    """In a real selection, the sampled worlds are the cheapest to reach, and every skipped
+    one costs more to reach than the goal chosen first."""
+    ref = WindowRefiner(1, 8, 8, 300, 0.02, 0.10)
+    skipped_any = False
+    for seed in range(4):
+        ap, request = make_request(door_request, seed=seed)
+        wrapped, asked = asking(request)
+        selection = ref.select_goals(wrapped)
+        cost = {g.tobytes(): travel(request, request.origin, request, g) for g in selection.goals}
+        sampled = [cost[q.tobytes()] for q in asked]
+        skipped = sorted(set(cost.values()) - set(sampled))
+        assert sampled == sorted(sampled)
+        if skipped:
+            skipped_any = True
+            assert skipped[0] >= max(sampled) and skipped[0] >= cost[selection.goals[0].tobytes()]
+    assert skipped_any
 
 
 def test_known_goals_are_solved_again_in_the_world_at_hand(door_request):

@@ -19,7 +19,9 @@ one branch's samples judged every other branch by the wrong continuations. Each 
 samples ``candidates`` / branches goals but at least 2, with at least ``max_tries // 4``
 tries, so the look-ahead costs about two layers more than before (one goal per branch
 halved the drawer's goal selection but did worse on the long scenes: docs/benchmarks.md).
-Travel between consecutive key configurations turns the heading the short way (each
+In the window's last layer, the branches are sampled in the order of the chains ending
+there, and a branch whose chain already costs as much as the best complete chain found is
+not sampled at all (branch and bound: travel is never negative). Travel between consecutive key configurations turns the heading the short way (each
 action's heading limits are a full turn centred on its start: ``smmp.actions.heading_window``).
 
 With ``reuse`` (off by default), the look-ahead's samples of the next action are not thrown
@@ -109,23 +111,32 @@ class WindowRefiner:
         configs = known + found
         return downsample(configs, request.problem.akr.base_dofs, self.clusters, request.rng), report, len(known)
 
-    def _pooled_layer(self, prev_req: GoalRequest, prev: list[np.ndarray]):
-        """The next action's request in the first world of ``prev`` (for the chain's
-        bookkeeping), its key configurations pooled from the worlds of every one of ``prev``,
-        and every valid goal sampled there (for the next action's own layer)."""
+    def _pooled_layer(self, prev_req: GoalRequest, prev: list[np.ndarray], bound: np.ndarray | None = None):
+        """The next action's request in the first world sampled (for the chain's
+        bookkeeping), its key configurations pooled from the worlds of ``prev``, and every
+        valid goal sampled there (for the next action's own layer).
+
+        ``bound``: when this is the window's last layer, the cost of the best chain ending at
+        each of ``prev``. The worlds are then sampled cheapest first, and one whose chain
+        already costs as much as the best complete chain found so far is not sampled: travel
+        costs nothing negative, so no continuation can make it the best. On the drawer, five
+        of a pick's eight worlds were past that bound."""
         share = max(2, -(-self.candidates // len(prev)))
         tries = max(share, self.max_tries // len(prev), self.max_tries // 4)
-        first, pooled = None, []
-        for q in prev:
-            if prev_req.deadline.expired():
+        order = range(len(prev)) if bound is None else np.argsort(bound, kind="stable")
+        first, pooled, best = None, [], np.inf
+        for k in order:
+            if prev_req.deadline.expired() or (bound is not None and bound[k] >= best):
                 break
-            nxt = prev_req.next_request(q)
+            nxt = prev_req.next_request(prev[k])
             if nxt is None:
                 return None, [], []
             first = first or nxt
             found = known_goals(nxt, self.collision_margin, self.base_clearance)[:share] if self.reuse else []
             if len(found) < share:
                 found += candidate_goals(nxt, share - len(found), tries, self.collision_margin, self.base_clearance)[0]
+            if bound is not None and found:
+                best = min(best, bound[k] + min(travel(prev_req, prev[k], nxt, qb) for qb in found))
             pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
         if first is None:
             return None, [], []
@@ -133,58 +144,73 @@ class WindowRefiner:
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         first, report, known = self._layer(request)
-        layers = [(request, first)]
         info = {"layers": 1, "sampling": report.describe(), "known": known}
         if not first:
             return GoalSelection((), info, why_none=report.describe())
         if self.order == "random":  # no ranking at all: what refinement is measured against
             shuffled = request.rng.permutation(len(first))
             return GoalSelection(tuple(first[k] for k in shuffled), info)
+        chains = _Chains(request, first)
         next_goals: list[np.ndarray] = []
-        for _ in range(self.window):
-            prev_req, prev = layers[-1]
+        for depth in range(self.window):
+            prev_req, prev = chains.last
             if prev_req.next_request is None or request.deadline.expired():
                 break
-            nxt, configs, sampled = self._pooled_layer(prev_req, prev)
+            last = depth == self.window - 1
+            nxt, configs, sampled = self._pooled_layer(prev_req, prev, chains.cost if last else None)
             if nxt is None:
                 break
-            if len(layers) == 1:
+            if depth == 0:
                 next_goals = sampled
-            if not configs:
-                break  # nothing to learn from further ahead
-            layers.append((nxt, configs))
-        # dynamic programming over the layers: cost of the best feasible chain ending at each config
-        start = request.origin
-        cost = [travel(request, start, request, q) for q in layers[0][1]]
-        back: list[list[int]] = []
-        for (req_a, qa_list), (req_b, qb_list) in zip(layers, layers[1:]):
-            grid, base = req_b.problem.scene.grid, req_b.problem.akr.base_dofs[:2]
-            new_cost, new_back = [], []
-            for qb in qb_list:
-                best, arg = np.inf, -1
-                for j, qa in enumerate(qa_list):
-                    if not np.isfinite(cost[j]):
-                        continue
-                    a_base = qa[req_a.problem.akr.base_dofs[:2]]
-                    if grid is not None and not grid.reachable(a_base, qb[base]):
-                        continue
-                    c = cost[j] + travel(req_a, qa, req_b, qb)
-                    if c < best:
-                        best, arg = c, j
-                new_cost.append(best)
-                new_back.append(arg)
-            if not np.any(np.isfinite(new_cost)):
-                break  # no feasible continuation: judge by the layers so far
-            cost = new_cost
-            back.append(new_back)
-        # rank the current action's key configurations by the best chain through each
-        best_first = np.full(len(layers[0][1]), np.inf)
-        for end, c in enumerate(cost):
+            if not configs or not chains.extend(nxt, configs):
+                break  # nothing to learn from further ahead, or no feasible continuation
+        return GoalSelection(tuple(first[k] for k in chains.ranking()), {**info, "layers": chains.layers},
+                             next_goals=tuple(next_goals) if self.reuse else ())
+
+
+class _Chains:
+    """Dynamic programming over the layers of key configurations: the cost of the best
+    feasible chain (travel from the request's origin, consecutive bases connected on the
+    grid) ending at each configuration of the last layer, and the way back to the first."""
+
+    def __init__(self, request: GoalRequest, first: list[np.ndarray]):
+        self.first = first
+        self.last = (request, first)
+        self.cost = np.array([travel(request, request.origin, request, q) for q in first])
+        self.back: list[list[int]] = []
+        self.layers = 1
+
+    def extend(self, req_b: GoalRequest, qb_list: list[np.ndarray]) -> bool:
+        """Adds a layer; False (and the layers stay as they were) when no chain reaches it."""
+        req_a, qa_list = self.last
+        grid, base = req_b.problem.scene.grid, req_b.problem.akr.base_dofs[:2]
+        new_cost, new_back = [], []
+        for qb in qb_list:
+            best, arg = np.inf, -1
+            for j, qa in enumerate(qa_list):
+                if not np.isfinite(self.cost[j]):
+                    continue
+                a_base = qa[req_a.problem.akr.base_dofs[:2]]
+                if grid is not None and not grid.reachable(a_base, qb[base]):
+                    continue
+                c = self.cost[j] + travel(req_a, qa, req_b, qb)
+                if c < best:
+                    best, arg = c, j
+            new_cost.append(best)
+            new_back.append(arg)
+        if not np.any(np.isfinite(new_cost)):
+            return False
+        self.cost, self.last, self.layers = np.array(new_cost), (req_b, qb_list), self.layers + 1
+        self.back.append(new_back)
+        return True
+
+    def ranking(self) -> np.ndarray:
+        """The first layer's configurations ordered by the best chain through each."""
+        best_first = np.full(len(self.first), np.inf)
+        for end, c in enumerate(self.cost):
             k = end
-            for b in reversed(back):
+            for b in reversed(self.back):
                 k = b[k]
             if k >= 0:
                 best_first[k] = min(best_first[k], c)
-        order = np.argsort(best_first, kind="stable")
-        return GoalSelection(tuple(first[k] for k in order), {**info, "layers": len(layers)},
-                             next_goals=tuple(next_goals) if self.reuse else ())
+        return np.argsort(best_first, kind="stable")
