@@ -17,7 +17,9 @@ waypoints, and reaches the task goal. Tolerances (see docs/validation.md):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import hashlib
+import weakref
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -101,7 +103,29 @@ def dense_samples(compiled, waypoints: np.ndarray, resolution: float):
         prev = cur
 
 
+#: verdicts already given, per problem, by the trajectory's content: a backend that checks
+#: its own result (trajopt, rrtc) and the orchestrator's check after it ask about the same
+#: trajectory, and its dense collision check is the validator's cost (about 20 ms a door
+#: trajectory); the verdict is a function of the problem and the waypoints, so it is given
+#: once. A problem is never changed after it is built, and its verdicts go with it.
+_VERDICTS: "weakref.WeakKeyDictionary[MotionProblem, dict[bytes, Validation]]" = weakref.WeakKeyDictionary()
+
+
 def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
+    """The verdict on ``traj`` for ``problem`` (the module docstring says what is checked)."""
+    if traj is None:
+        return _judge(problem, traj)
+    W = np.ascontiguousarray(traj.waypoints)
+    key = hashlib.blake2b(repr((tuple(traj.joint_names), W.dtype.str, W.shape)).encode() + W.tobytes(),
+                          digest_size=16).digest()
+    known = _VERDICTS.setdefault(problem, {})
+    if key not in known:
+        known[key] = _judge(problem, traj)
+    verdict = known[key]
+    return replace(verdict, checks=dict(verdict.checks))
+
+
+def _judge(problem: MotionProblem, traj: Trajectory | None) -> Validation:
     akr = problem.akr
     compiled = akr.compiled
     if traj is None or len(traj.waypoints) == 0:

@@ -101,3 +101,28 @@ def test_wrong_joint_names_are_rejected(door):
     mp = pick.problem
     bad = Trajectory(["a"] * len(mp.q_start), np.array([mp.q_start]))
     assert validate(mp, bad).reason == "trajectory joints do not match the AKR"
+
+
+def test_a_trajectory_asked_about_twice_is_judged_once(door, monkeypatch):
+    """A backend's own check and the orchestrator's ask about the same trajectory: the
+    second answer is the first verdict, without a second dense check; another trajectory
+    (here one waypoint moved a little) or another problem is judged afresh."""
+    import smmp.validate as v
+
+    _, pick, _, place = door
+    mp = pick.problem
+    q_end = mp.q_start.copy()
+    q_end[mp.akr.base_dofs[0]] = 6.25  # a trajectory no other test asks about
+    through_wall = traj(mp, np.linspace(mp.q_start, q_end, 10))
+    judged = []
+    real = v._judge
+    monkeypatch.setattr(v, "_judge", lambda problem, t: judged.append(problem) or real(problem, t))
+    first = validate(mp, through_wall)
+    second = validate(mp, traj(mp, np.linspace(mp.q_start, q_end, 10)))
+    assert len(judged) == 1 and second == first and second.checks is not first.checks
+    nudged = np.linspace(mp.q_start, q_end, 10)
+    nudged[5, mp.akr.base_dofs[1]] += 1e-9
+    validate(mp, traj(mp, nudged))
+    pp = place.problem
+    validate(pp, traj(pp, [pp.q_start] * 3))
+    assert len(judged) == 3
