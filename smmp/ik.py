@@ -294,7 +294,7 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
         yaw[~around] = rng.uniform(-np.pi, np.pi, k - n)
         return xy, yaw
 
-    drawn: dict = {"rng": None, "free": []}  # free poses of a block not used yet, and whose
+    drawn: dict = {"rng": None, "free": []}  # the generator of the last block, its free poses not used yet
 
     def base_pose(rng: np.random.Generator) -> tuple[np.ndarray, float]:
         if free_pose is None:
