@@ -79,7 +79,8 @@ def test_the_warm_start_folds_the_arm_while_the_base_drives(door):
 
 def test_look_ahead_samples_the_next_action_in_every_branch():
     """The window refiner asks for the next action's request in the world of each of the
-    current action's key configurations, not only the first."""
+    current action's key configurations, not only the first, in every layer before the
+    window's last (the last skips worlds that cannot lead the best chain: test_refine.py)."""
     from smmp.motion import Deadline
     from smmp.orchestrator import action_request
     from smmp_keyconfigs.window import WindowRefiner
@@ -97,7 +98,7 @@ def test_look_ahead_samples_the_next_action_in_every_branch():
 
     from dataclasses import replace
 
-    selection = WindowRefiner(1, 6, 4, 300, 0.02, 0.0).select_goals(replace(request, next_request=spy))
+    selection = WindowRefiner(2, 6, 4, 300, 0.02, 0.0).select_goals(replace(request, next_request=spy))
     assert len(selection.goals) > 1 and len(asked) == len(selection.goals)
     assert len({tuple(np.round(q, 6)) for q in asked}) == len(asked)  # one world per key configuration
 
