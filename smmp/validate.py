@@ -113,9 +113,10 @@ _VERDICTS: "weakref.WeakKeyDictionary[MotionProblem, dict[bytes, Validation]]" =
 
 def validate(problem: MotionProblem, traj: Trajectory | None) -> Validation:
     """The verdict on ``traj`` for ``problem`` (the module docstring says what is checked)."""
-    if traj is None:
+    try:
+        W = np.ascontiguousarray(traj.waypoints, dtype=float)
+    except (AttributeError, TypeError, ValueError):  # no trajectory, or not numbers: judged as it is
         return _judge(problem, traj)
-    W = np.ascontiguousarray(traj.waypoints)
     key = hashlib.blake2b(repr((tuple(traj.joint_names), W.dtype.str, W.shape)).encode() + W.tobytes(),
                           digest_size=16).digest()
     known = _VERDICTS.setdefault(problem, {})

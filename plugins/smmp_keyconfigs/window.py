@@ -21,8 +21,9 @@ tries, so the look-ahead costs about two layers more than before (one goal per b
 halved the drawer's goal selection but did worse on the long scenes: docs/benchmarks.md).
 In the window's last layer, the branches are sampled in the order of the chains ending
 there, and a branch whose chain already costs as much as the best complete chain found is
-not sampled at all (branch and bound: travel is never negative). Travel between consecutive key configurations turns the heading the short way (each
-action's heading limits are a full turn centred on its start: ``smmp.actions.heading_window``).
+not sampled at all (branch and bound: travel is never negative). Travel between
+consecutive key configurations turns the heading the short way (each action's heading
+limits are a full turn centred on its start: ``smmp.actions.heading_window``).
 
 With ``reuse`` (off by default), the look-ahead's samples of the next action are not thrown
 away: the selection hands them on (``GoalSelection.next_goals``), the orchestrator gives
