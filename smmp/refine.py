@@ -89,18 +89,19 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
         resting=problem.resting_pairs)
 
 
-def known_goals(request: GoalRequest, margin: float, base_clearance: float = 0.0) -> list[np.ndarray]:
-    """Goals of this world from the request's ``known`` ones and its carried configuration,
-    each the seed of an IK solve and kept by the tests :func:`candidate_goals` applies: a
+def known_goals(request: GoalRequest, margin: float, base_clearance: float = 0.0,
+                carried: bool = True) -> list[np.ndarray]:
+    """Goals of this world from the request's ``known`` ones and (with ``carried``) its
+    carried configuration, each the seed of an IK solve and kept by the tests :func:`candidate_goals` applies: a
     hint from another world is off by what differs there (the grasp the previous action
     ended with moves the chain, an object it placed, the start the grid is searched from),
     and a valid one returns at once."""
     problem = request.problem
     akr = problem.akr
     accept = _acceptance(request, base_clearance)
-    carried = request.carried() if request.carried is not None else None
+    along = request.carried() if carried and request.carried is not None else None
     out = []
-    for hint in request.known + ((carried,) if carried is not None else ()):
+    for hint in request.known + ((along,) if along is not None else ()):
         if len(hint) != akr.compiled.nq:
             continue
         q, ok = solve_ik(akr, problem.goal, hint, IKSettings(), collision_margin=margin, resting=problem.resting_pairs)

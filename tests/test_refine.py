@@ -16,6 +16,7 @@ from smmp.refine import known_goals
 from smmp.registry import default_registry
 from smmp.actions import apply_action
 from smmp_keyconfigs.nearest import NearestGoal
+from smmp.ik import into_limits
 from smmp_keyconfigs.window import WindowRefiner, downsample, travel
 
 from .conftest import run_cli
@@ -162,11 +163,28 @@ def test_look_ahead_hands_its_samples_of_the_next_action_on(door_request):
     assert second.info["known"] == len(known)
     assert second.info["sampling"].startswith("0 tries")
     assert all(goal_reached(nxt.problem.akr, q, nxt.problem.goal) for q in second.goals)
-    # without reuse (the default) nothing is handed on and hints are ignored: it samples as before
+    # without reuse (the default) the hints are solved again too, but not the carried pose
     plain = WindowRefiner(2, 6, 4, 300, 0.02, 0.10)
-    assert plain.select_goals(make_request(door_request, seed=seed)[1]).next_goals == ()
     again = plain.select_goals(nxt)
-    assert again.info["known"] == 0 and not again.info["sampling"].startswith("0 tries")
+    assert again.info["known"] == len(known_goals(nxt, 0.02, 0.10, carried=False)) == len(known) - 1
+
+
+def test_by_default_the_goals_sampled_in_the_world_of_the_first_goal_are_handed_on(door_request):
+    """Without ``reuse``, the selection hands on the next action's goals that the look-ahead
+    sampled in the world of its first goal, the continuation the ranking was judged by,
+    and the next action's layer starts from them, sampling only what is missing."""
+    ref = WindowRefiner(1, 6, 4, 300, 0.02, 0.10)
+    problem, actions, world = door_request
+    ap, request = make_request(door_request, seed=1)
+    selection = ref.select_goals(request)
+    assert selection.next_goals and len(selection.next_goals) < 6
+    world_of_first = apply_action(problem, world, ap, selection.goals[0])
+    own = action_request(problem, actions, 1, world_of_first, 1, PlanningSettings(), Deadline(30.0))[1]
+    redrawn = ref._pooled_layer(request, [selection.goals[0]])[2]  # the same world sampled again
+    assert all(np.allclose(a, into_limits(own.problem.akr, b)) for a, b in zip(redrawn, selection.next_goals))
+    nxt = replace(own, known=selection.next_goals)
+    second = ref.select_goals(nxt)
+    assert second.info["known"] == len(known_goals(nxt, 0.02, 0.10, carried=False)) >= 1
 
 
 def asking(request):

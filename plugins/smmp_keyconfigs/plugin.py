@@ -27,7 +27,8 @@ def smmp_refiners():
             Param("order", "str", "travel", "rank by the least-travel chain, or 'random' (a random valid goal, "
                                             "nothing looked ahead: the ablation's l = 0)", choices=("travel", "random")),
             Param("reuse", "bool", False, "start each action's layer from the goals the last look-ahead sampled "
-                                          "for it and the pose carried along with the object (faster on two-action "
-                                          "tasks, worse on long ones: docs/benchmarks.md)"),
+                                          "for it in every branch and the pose carried along with the object, not "
+                                          "only those of the chosen goal's world (faster on two-action tasks, "
+                                          "worse on long ones: docs/benchmarks.md)"),
         ), summary="plan refinement (Alg. 2): key configurations over a look-ahead window, least travel"),
     ]

@@ -25,17 +25,19 @@ not sampled at all (branch and bound: travel is never negative). Travel between
 consecutive key configurations turns the heading the short way (each action's heading
 limits are a full turn centred on its start: ``smmp.actions.heading_window``).
 
-With ``reuse`` (off by default), the look-ahead's samples of the next action are not thrown
-away: the selection hands them on (``GoalSelection.next_goals``), the orchestrator gives
-them to the next action's request as ``known`` hints, and that action's own layer starts
-from those still valid in the world it really starts in (``smmp.refine.known_goals``) and
-samples only what is missing; the hints also hold the configuration carried along with a
+The next action's goals sampled in the world of the goal ranked first are handed on
+(``GoalSelection.next_goals``): the orchestrator gives them to that action's first
+request as ``known`` hints, and its own layer starts from those IK solves again in the
+world it really starts in (``smmp.refine.known_goals``: the pick ends within its
+tolerance, not exactly at the goal sampled) and samples only what is missing. They are the
+continuation the chain was ranked by (when that world was sampled: the last layer's bound
+can leave it out); on the drawer the opening then samples 6 goals, not 8. With ``reuse``
+(off by default) the hand-over is the look-ahead's samples of every branch, and the hints also hold the configuration carried along with a
 held object when the base can follow it rigidly (``ActionProblem.carried_configuration``:
-a drawer pulled out, a door pulled open), tried before any random seed. It makes the door
-and drawer about a third faster, and the door's slow tail (second goals, backtracks)
-mostly disappears; but on the long-horizon scenes it spent a fifth more arm motion and lost
-successes (docs/benchmarks.md, "Look-ahead samples handed on"), so ``akr`` leaves it off.
-Without it, the window refiner ignores ``known`` and samples exactly as before.
+a drawer pulled out, a door pulled open), tried before any random seed. It made the door
+and drawer about a third faster, but on the long-horizon scenes it spent a fifth more arm
+motion and lost successes (docs/benchmarks.md, "Look-ahead samples handed on"): hints
+sampled around other branches' bases are not the chosen goal's natural continuation.
 """
 
 from __future__ import annotations
@@ -99,12 +101,12 @@ class WindowRefiner:
     collision_margin: float
     base_clearance: float
     order: str = "travel"  # "random": the valid goals in a seeded random order (the ablation's l = 0)
-    reuse: bool = False  # start from the request's known goals (see the module docstring)
+    reuse: bool = False  # hand on every branch's samples, and hint the carried pose (see the module docstring)
 
     def _layer(self, request: GoalRequest) -> tuple[list[np.ndarray], GoalSampling, int]:
         """The action's key configurations, its sampling report and how many of them the
         previous action's look-ahead had sampled already (only the rest is sampled now)."""
-        known = known_goals(request, self.collision_margin, self.base_clearance) if self.reuse else []
+        known = known_goals(request, self.collision_margin, self.base_clearance, carried=self.reuse)
         found, report = [], GoalSampling(0, 0)
         if len(known) < self.candidates:
             found, report = candidate_goals(request, self.candidates - len(known), self.max_tries,
@@ -114,8 +116,9 @@ class WindowRefiner:
 
     def _pooled_layer(self, prev_req: GoalRequest, prev: list[np.ndarray], bound: np.ndarray | None = None):
         """The next action's request in the first world sampled (for the chain's
-        bookkeeping), its key configurations pooled from the worlds of ``prev``, and every
-        valid goal sampled there (for the next action's own layer).
+        bookkeeping), its key configurations pooled from the worlds of ``prev``, every valid
+        goal sampled there, and those sampled in each world by the index of its
+        configuration in ``prev`` (for the next action's own layer).
 
         ``bound``: when this is the window's last layer, the cost of the best chain ending at
         each of ``prev``. The worlds are then sampled cheapest first, and one whose chain
@@ -125,23 +128,24 @@ class WindowRefiner:
         share = max(2, -(-self.candidates // len(prev)))
         tries = max(share, self.max_tries // len(prev), self.max_tries // 4)
         order = range(len(prev)) if bound is None else np.argsort(bound, kind="stable")
-        first, pooled, best = None, [], np.inf
+        first, pooled, best, by_world = None, [], np.inf, {}
         for k in order:
             if prev_req.deadline.expired() or (bound is not None and bound[k] >= best):
                 break
             nxt = prev_req.next_request(prev[k])
             if nxt is None:
-                return None, [], []
+                return None, [], [], {}
             first = first or nxt
             found = known_goals(nxt, self.collision_margin, self.base_clearance)[:share] if self.reuse else []
             if len(found) < share:
                 found += candidate_goals(nxt, share - len(found), tries, self.collision_margin, self.base_clearance)[0]
             if bound is not None and found:
                 best = min(best, bound[k] + min(travel(prev_req, prev[k], nxt, qb) for qb in found))
+            by_world[int(k)] = list(found)
             pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
         if first is None:
-            return None, [], []
-        return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng), pooled
+            return None, [], [], {}
+        return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng), pooled, by_world
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
         first, report, known = self._layer(request)
@@ -152,21 +156,24 @@ class WindowRefiner:
             shuffled = request.rng.permutation(len(first))
             return GoalSelection(tuple(first[k] for k in shuffled), info)
         chains = _Chains(request, first)
-        next_goals: list[np.ndarray] = []
+        sampled: list[np.ndarray] = []  # the next action's goals, every world
+        by_world: dict[int, list[np.ndarray]] = {}  # ... and by the world of each of ``first``
         for depth in range(self.window):
             prev_req, prev = chains.last
             if prev_req.next_request is None or request.deadline.expired():
                 break
             last = depth == self.window - 1
-            nxt, configs, sampled = self._pooled_layer(prev_req, prev, chains.cost if last else None)
+            nxt, configs, found, worlds = self._pooled_layer(prev_req, prev, chains.cost if last else None)
             if nxt is None:
                 break
             if depth == 0:
-                next_goals = sampled
+                sampled, by_world = found, worlds
             if not configs or not chains.extend(nxt, configs):
                 break  # nothing to learn from further ahead, or no feasible continuation
-        return GoalSelection(tuple(first[k] for k in chains.ranking()), {**info, "layers": chains.layers},
-                             next_goals=tuple(next_goals) if self.reuse else ())
+        ranking = chains.ranking()
+        handed = sampled if self.reuse else by_world.get(int(ranking[0]), [])
+        return GoalSelection(tuple(first[k] for k in ranking), {**info, "layers": chains.layers},
+                             next_goals=tuple(handed))
 
 
 class _Chains:
