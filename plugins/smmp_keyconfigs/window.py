@@ -32,9 +32,10 @@ world it really starts in (``smmp.refine.known_goals``: the pick ends within its
 tolerance, not exactly at the goal sampled) and samples only what is missing. They are the
 continuation the chain was ranked by (when that world was sampled: the last layer's bound
 can leave it out); on the drawer the opening then samples 6 goals, not 8. With ``reuse``
-(off by default) the hand-over is the look-ahead's samples of every branch, and the hints also hold the configuration carried along with a
-held object when the base can follow it rigidly (``ActionProblem.carried_configuration``:
-a drawer pulled out, a door pulled open), tried before any random seed. It made the door
+(off by default) the hand-over is the look-ahead's samples of every branch, and the hints
+also hold the configuration carried along with a held object when the base can follow it
+rigidly (``ActionProblem.carried_configuration``: a drawer pulled out, a door pulled
+open), tried before any random seed. It made the door
 and drawer about a third faster, but on the long-horizon scenes it spent a fifth more arm
 motion and lost successes (docs/benchmarks.md, "Look-ahead samples handed on"): hints
 sampled around other branches' bases are not the chosen goal's natural continuation.
