@@ -14,8 +14,9 @@ Two parts, printed separately:
   (refine), motion, validation — the orchestrator's own per-action timings summed over a
   plan's actions; a backend that validated its own result (trajopt, rrtc) has the
   validator's work in its motion time, the orchestrator's check then being the same
-  verdict (:func:`smmp.validate.validate`) — and ``other`` (component creation, bookkeeping), median and p90 over the
-  trials, next to the whole planning time the benchmark table reports.
+  verdict (:func:`smmp.validate.validate`) — and ``other`` (component creation,
+  bookkeeping), median and p90 over the trials, next to the whole planning time the
+  benchmark table reports.
 
 With ``--profile K`` the trials run under cProfile and the top K entries by cumulative
 time are printed. ``--tiny`` is one seed of the first problem (a smoke test). This is a

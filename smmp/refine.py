@@ -92,10 +92,10 @@ def candidate_goals(request: GoalRequest, count: int, max_tries: int, margin: fl
 def known_goals(request: GoalRequest, margin: float, base_clearance: float = 0.0,
                 carried: bool = True) -> list[np.ndarray]:
     """Goals of this world from the request's ``known`` ones and (with ``carried``) its
-    carried configuration, each the seed of an IK solve and kept by the tests :func:`candidate_goals` applies: a
-    hint from another world is off by what differs there (the grasp the previous action
-    ended with moves the chain, an object it placed, the start the grid is searched from),
-    and a valid one returns at once."""
+    carried configuration, each the seed of an IK solve and kept by the tests
+    :func:`candidate_goals` applies: a hint from another world is off by what differs there
+    (the grasp the previous action ended with moves the chain, an object it placed, the
+    start the grid is searched from), and a valid one returns at once."""
     problem = request.problem
     akr = problem.akr
     accept = _acceptance(request, base_clearance)

@@ -12,11 +12,11 @@ from smmp.motion import Deadline
 from smmp.orchestrator import action_request
 from smmp.planner import Planner
 from smmp.families import generate
+from smmp.ik import into_limits
 from smmp.refine import known_goals
 from smmp.registry import default_registry
 from smmp.actions import apply_action
 from smmp_keyconfigs.nearest import NearestGoal
-from smmp.ik import into_limits
 from smmp_keyconfigs.window import WindowRefiner, downsample, travel
 
 from .conftest import run_cli

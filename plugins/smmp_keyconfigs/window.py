@@ -35,10 +35,10 @@ can leave it out); on the drawer the opening then samples 6 goals, not 8. With `
 (off by default) the hand-over is the look-ahead's samples of every branch, and the hints
 also hold the configuration carried along with a held object when the base can follow it
 rigidly (``ActionProblem.carried_configuration``: a drawer pulled out, a door pulled
-open), tried before any random seed. It made the door
-and drawer about a third faster, but on the long-horizon scenes it spent a fifth more arm
-motion and lost successes (docs/benchmarks.md, "Look-ahead samples handed on"): hints
-sampled around other branches' bases are not the chosen goal's natural continuation.
+open), tried before any random seed. It made the door and drawer about a third faster, but
+on the long-horizon scenes it spent a fifth more arm motion and lost successes
+(docs/benchmarks.md, "Look-ahead samples handed on"): hints sampled around other branches'
+bases are not the chosen goal's natural continuation.
 """
 
 from __future__ import annotations
@@ -129,7 +129,7 @@ class WindowRefiner:
         share = max(2, -(-self.candidates // len(prev)))
         tries = max(share, self.max_tries // len(prev), self.max_tries // 4)
         order = range(len(prev)) if bound is None else np.argsort(bound, kind="stable")
-        first, pooled, best, by_world = None, [], np.inf, {}
+        first, best, by_world = None, np.inf, {}
         for k in order:
             if prev_req.deadline.expired() or (bound is not None and bound[k] >= best):
                 break
@@ -142,10 +142,10 @@ class WindowRefiner:
                 found += candidate_goals(nxt, share - len(found), tries, self.collision_margin, self.base_clearance)[0]
             if bound is not None and found:
                 best = min(best, bound[k] + min(travel(prev_req, prev[k], nxt, qb) for qb in found))
-            by_world[int(k)] = list(found)
-            pooled.extend(into_limits(first.problem.akr, q) for q in found)  # headings in one window
+            by_world[int(k)] = found
         if first is None:
             return None, [], [], {}
+        pooled = [into_limits(first.problem.akr, q) for found in by_world.values() for q in found]  # one heading window
         return first, downsample(pooled, first.problem.akr.base_dofs, self.clusters, first.rng), pooled, by_world
 
     def select_goals(self, request: GoalRequest) -> GoalSelection:
