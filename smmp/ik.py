@@ -262,14 +262,21 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
                 near_spread: tuple[float, float] = (0.3, 0.6),
                 arm_uniform: float = 0.5) -> Callable[[np.random.Generator], np.ndarray]:
     """IK seeds: the base uniformly in an annulus around ``target_xy`` facing anywhere (a
-    floating base at any height within its limits, level), or
-    (half of the seeds, when ``near`` is given) normally spread around the base pose
-    ``near``; in either case a pose ``free_pose`` accepts, when given: it maps base
-    positions (k, 2) and headings (k,) to a (k,) bool (``BaseFootprint.free_poses``); poses
-    are drawn :data:`SEED_BLOCK` at a time and tested at once, up to ``tries`` draws, and
-    the free ones are the next seeds' poses in the order drawn (the test is most of a
-    seed's cost: on the drawer, keeping only the first free pose of each block had cost
-    0.6 ms a seed). The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
+    floating base at any height within its limits, level), or (half of the seeds, when
+    ``near`` is given) normally spread around the base pose ``near``; in either case a pose
+    ``free_pose`` accepts, when given: it maps base positions (k, 2) and headings (k,) to a
+    (k,) bool (``BaseFootprint.free_poses``). Poses are drawn :data:`SEED_BLOCK` at a time
+    and tested at once, up to ``tries`` draws, and the free ones are the next seeds' poses
+    in the order drawn (the test is most of a seed's cost: on the drawer, keeping only the
+    first free pose of each block had cost 0.6 ms a seed).
+
+    ``near`` counts only where ``free_pose`` accepts it. A drawer pulled out 0.6 m in a
+    1.25 m aisle would carry the base into the table behind it; the free poses around
+    that pose line the table, and IK from them ended with the base in it: over ten
+    kitchen_drawer plans, 320 of the opening's 662 seeds, most 0.2-0.27 m deep, and 128
+    goals. So the seeds are then all drawn in the annulus: 137 of 451 in the table, 124 goals.
+
+    The arm: for a share ``arm_uniform`` of the seeds uniform over its range (within
     [−π, π]), so that every IK branch (shoulder left or right, elbow up or down, wrist
     flipped) and targets far from the home pose (a handle at 0.3 m) are reached; the others
     at ``q_ref`` plus normal noise of ``arm_spread`` rad (uniform for all when None);
@@ -280,6 +287,8 @@ def base_seeder(akr, q_ref: np.ndarray, target_xy, reach: tuple[float, float],
     arm = np.asarray(akr.arm_dofs)
     fixed = dict(fixed or {})
     target = np.asarray(target_xy, dtype=float)
+    if near is not None and free_pose is not None and not free_pose(np.array([near[:2]]), np.array([near[2]]))[0]:
+        near = None  # a pose the base cannot end at: its free neighbours line the obstacle
 
     def draw(rng: np.random.Generator, k: int) -> tuple[np.ndarray, np.ndarray]:
         """``k`` base poses: positions (k, 2) and headings (k,)."""

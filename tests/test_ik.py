@@ -70,3 +70,26 @@ def test_seeds_start_where_the_base_can_end(name):
         goals, _ = sample_goal_configurations(mp.akr, mp.goal, request.seeder, rng, max_solutions=1, max_tries=200,
                                               collision_margin=0.02, resting=mp.resting_pairs)
         world = apply_action(problem, world, ap, goals[0])
+
+
+def test_seeds_gather_around_a_carried_base_only_where_it_can_stand():
+    """Half of the seeds spread around the base carried along with the object, unless that
+    pose is not free: then its free neighbours line an obstacle, and every seed is drawn
+    in the annulus around the target instead."""
+    from smmp.ik import base_seeder
+
+    planner = Planner("door_corridor")
+    problem, actions, world = planner.problem, planner.task_plan().actions, planner.initial_world(seed=0)
+    ap, _ = action_request(problem, actions, 0, world, 0, PlanningSettings(), Deadline(30.0))
+    akr, q = ap.problem.akr, ap.problem.q_start
+    target, reach = np.array([0.0, 0.0]), (0.5, 1.0)
+    free_x = lambda xy, yaw: xy[:, 0] > -2.0  # a wall along x = -2
+
+    def distances(near):
+        seeder = base_seeder(akr, q, target, reach, free_pose=free_x, near=near)
+        rng = np.random.default_rng(0)
+        return np.array([np.linalg.norm(seeder(rng)[akr.base_dofs[:2]] - target) for _ in range(200)])
+
+    assert np.mean(distances((4.0, 0.0, 0.0)) > 2.0) > 0.3  # a free carried pose: about half around it
+    within = distances((-2.5, 0.0, 0.0))  # behind the wall
+    assert np.all((within >= reach[0]) & (within <= reach[1]))
