@@ -20,6 +20,7 @@ from __future__ import annotations
 import hashlib
 import weakref
 from dataclasses import dataclass, field, replace
+from typing import Iterator
 
 import numpy as np
 import pinocchio as pin
@@ -68,6 +69,22 @@ def colliding_pair_ids(compiled, q, resting: tuple[int, ...] = ()) -> list[int] 
     ``RESTING_TOLERANCE``. Empty (not None) when coal reports a collision it names no pair for."""
     if not compiled.in_collision(q, 0.0):
         return None
+    return _named(compiled, q, resting)
+
+
+def colliding_samples(compiled, Q: np.ndarray, resting: tuple[int, ...] = ()) -> Iterator[tuple[int, list[int]]]:
+    """``(i, ids)`` for each row ``i`` of ``Q`` where something collides, in order, with the
+    pairs as :func:`colliding_pair_ids` gives them. All rows are tested at once
+    (:meth:`~smmp.kinematics.compile.CompiledModel.in_collision_many`); only those that
+    collide are looked at one by one."""
+    for i in np.flatnonzero(compiled.in_collision_many(Q)).tolist():
+        ids = _named(compiled, Q[i], resting)
+        if ids is not None:
+            yield i, ids
+
+
+def _named(compiled, q, resting: tuple[int, ...]) -> list[int] | None:
+    """The colliding pairs at ``q``, where something collides (see :func:`colliding_pair_ids`)."""
     ids = compiled.colliding_pair_ids(q, 0.0)
     if resting:
         calm = set(resting) & set(ids)
@@ -83,8 +100,10 @@ def colliding_pair_ids(compiled, q, resting: tuple[int, ...] = ()) -> list[int] 
 def colliding_pair(compiled, q, resting: tuple[int, ...] = ()) -> str | None:
     """Names of the first colliding pair at ``q`` (see :func:`colliding_pair_ids`), or None."""
     ids = colliding_pair_ids(compiled, q, resting)
-    if ids is None:
-        return None
+    return None if ids is None else _pair_text(compiled, ids)
+
+
+def _pair_text(compiled, ids: list[int]) -> str:
     return " vs ".join(compiled.pair_names[ids[0]]) if ids else "unknown pair"
 
 
@@ -146,23 +165,23 @@ def _judge(problem: MotionProblem, traj: Trajectory | None) -> Validation:
         return _fail(Failure.LIMITS, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
 
     resolution = sampling_resolution(problem.safety_distance)
-    has_chain = akr.chain_dim > 0
+    ts, Q = zip(*dense_samples(compiled, W, resolution))
+    Q = np.array(Q)
+    hit = next(colliding_samples(compiled, Q, problem.resting_pairs), None)
+    end = len(Q) if hit is None else hit[0] + 1  # the samples up to the first collision, in order
     worst_chain = 0.0
-    samples = 0
-    for t, q in dense_samples(compiled, W, resolution):
-        samples += 1
-        if has_chain:
-            err = float(np.max(np.abs(akr.chain_residual(q))))
-            tol = CHAIN_TOL if float(t).is_integer() else CHAIN_TOL_DENSE
-            worst_chain = max(worst_chain, err)
-            if err > tol:
-                checks.update(samples=samples, chain_error=err)
-                return _fail(Failure.CHAIN, f"chain constraint: error {err:.3g} at waypoint {t:.2f} (tol {tol:g})", checks)
-        pair = colliding_pair(compiled, q, problem.resting_pairs)
-        if pair is not None:
-            checks.update(samples=samples)
-            return _fail(Failure.COLLISION, f"collision: {pair} at waypoint {t:.2f}", checks)
-    checks.update(samples=samples, chain_error=worst_chain, resolution=resolution)
+    for i in range(end if akr.chain_dim > 0 else 0):
+        err = float(np.max(np.abs(akr.chain_residual(Q[i]))))
+        tol = CHAIN_TOL if float(ts[i]).is_integer() else CHAIN_TOL_DENSE
+        worst_chain = max(worst_chain, err)
+        if err > tol:
+            checks.update(samples=i + 1, chain_error=err)
+            return _fail(Failure.CHAIN, f"chain constraint: error {err:.3g} at waypoint {ts[i]:.2f} (tol {tol:g})", checks)
+    if hit is not None:
+        i, ids = hit
+        checks.update(samples=i + 1)
+        return _fail(Failure.COLLISION, f"collision: {_pair_text(compiled, ids)} at waypoint {ts[i]:.2f}", checks)
+    checks.update(samples=len(Q), chain_error=worst_chain, resolution=resolution)
     err, ang = goal_error(akr, W[-1], problem.goal)
     checks.update(goal_error=err, goal_angle_error=ang)
     if not goal_reached(akr, W[-1], problem.goal):

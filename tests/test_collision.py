@@ -215,3 +215,12 @@ def test_the_broad_phase_never_bounds_a_pair_above_its_distance():
         for q in Q[:40]:
             d, _, ids = distance_rows(c, q, margin)
             assert set(ids.tolist()) == set(np.nonzero(pair_distances(c, q).distance < margin)[0].tolist())
+
+
+def test_batched_collision_tests_agree_with_exact_distances(model):
+    """``in_collision_many`` (one broad-phase call for many configurations) says "in
+    collision" exactly where some pair's signed distance is below zero."""
+    Q = np.array(random_configurations(model, 200, seed=11))
+    truth = np.array([bool((pair_distances(model, q).distance < 0).any()) for q in Q])
+    assert 0 < truth.sum() < len(Q)  # both outcomes are exercised
+    np.testing.assert_array_equal(model.in_collision_many(Q), truth)

@@ -134,6 +134,18 @@ class CompiledModel:
         return bool(pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data,
                                           np.asarray(q, dtype=float), True))
 
+    def in_collision_many(self, Q) -> np.ndarray:
+        """(m,) bool: :meth:`in_collision` at margin 0 at every row of ``Q`` (m, nq), in one
+        C++ call through coal's AABB-tree broad phase (pinocchio's
+        ``BroadPhaseManagerPool``): about 10 µs a configuration against 23 µs for
+        :meth:`in_collision` on the door's trajectories, which tests every pair."""
+        Q = np.asarray(Q, dtype=float).reshape(-1, self.nq)
+        pool = self.cache.get("broadphase_pool")
+        if pool is None:
+            pool = self.cache["broadphase_pool"] = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(
+                self.model, self.geom_model, 1)
+        return np.asarray(pin.computeCollisionsInParallel(1, pool, np.asfortranarray(Q.T), True, False), dtype=bool)
+
     def colliding_pair_ids(self, q, margin: float = 0.0) -> list[int]:
         """Indices (into ``pair_names``) of every pair closer than ``margin`` (not the hot path)."""
         self.set_margin(margin)
