@@ -138,12 +138,13 @@ class CompiledModel:
         """(m,) bool: :meth:`in_collision` at margin 0 at every row of ``Q`` (m, nq), in one
         C++ call through coal's AABB-tree broad phase (pinocchio's
         ``BroadPhaseManagerPool``): about 10 µs a configuration against 23 µs for
-        :meth:`in_collision` on the door's trajectories, which tests every pair."""
+        :meth:`in_collision` on the door's trajectories, which tests every pair.
+
+        The pool is built for each call (0.3-0.4 ms on the door and drawer): coal's cached
+        GJK guesses live in it, and a pool kept from call to call made the answer depend on
+        what was asked before (the same seed planned twice gave other trajectories)."""
         Q = np.asarray(Q, dtype=float).reshape(-1, self.nq)
-        pool = self.cache.get("broadphase_pool")
-        if pool is None:
-            pool = self.cache["broadphase_pool"] = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(
-                self.model, self.geom_model, 1)
+        pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(self.model, self.geom_model, 1)
         return np.asarray(pin.computeCollisionsInParallel(1, pool, np.asfortranarray(Q.T), True, False), dtype=bool)
 
     def colliding_pair_ids(self, q, margin: float = 0.0) -> list[int]:
