@@ -122,6 +122,13 @@ def dense_samples(compiled, waypoints: np.ndarray, resolution: float):
         prev = cur
 
 
+def dense_sample_array(compiled, waypoints: np.ndarray, resolution: float) -> tuple[tuple[float, ...], np.ndarray]:
+    """:func:`dense_samples` at once: their fractional indices and configurations (k, nq),
+    for the checks that test every sample in one call (:func:`colliding_samples`)."""
+    ts, Q = zip(*dense_samples(compiled, waypoints, resolution))
+    return ts, np.array(Q)
+
+
 #: verdicts already given, per problem, by the trajectory's content: a backend that checks
 #: its own result (trajopt, rrtc) and the orchestrator's check after it ask about the same
 #: trajectory, and its dense collision check is the validator's cost (about 20 ms a door
@@ -165,8 +172,7 @@ def _judge(problem: MotionProblem, traj: Trajectory | None) -> Validation:
         return _fail(Failure.LIMITS, f"joint limit: {compiled.joint_names[j]} exceeded by {over[j]:.3g}", checks)
 
     resolution = sampling_resolution(problem.safety_distance)
-    ts, Q = zip(*dense_samples(compiled, W, resolution))
-    Q = np.array(Q)
+    ts, Q = dense_sample_array(compiled, W, resolution)
     hit = next(colliding_samples(compiled, Q, problem.resting_pairs), None)
     end = len(Q) if hit is None else hit[0] + 1  # the samples up to the first collision, in order
     worst_chain = 0.0

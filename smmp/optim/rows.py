@@ -22,7 +22,7 @@ import numpy as np
 
 from smmp.kinematics.collision import distance_rows_many
 from smmp.optim.sqp import ConstraintGroup, SparsityPattern
-from smmp.validate import colliding_samples, dense_samples
+from smmp.validate import colliding_samples, dense_sample_array
 
 UNUSED_SLOT = -1.0  # value of an unused collision slot (an inequality comfortably satisfied)
 
@@ -138,8 +138,8 @@ def dense_hits(compiled, W: np.ndarray, resolution: float, pairs=None, edge: flo
     over ``compiled.pair_names``; default all; ``resting`` pairs as the validator judges
     them): the median fraction of each colliding run, kept ``edge`` away from the waypoints."""
     hits: dict[int, list[float]] = {}
-    ts, Q = zip(*dense_samples(compiled, W, resolution))
-    for i, ids in colliding_samples(compiled, np.array(Q), resting):
+    ts, Q = dense_sample_array(compiled, W, resolution)
+    for i, ids in colliding_samples(compiled, Q, resting):
         tf = ts[i]
         if tf == 0.0 or (pairs is not None and not any(pairs[k] for k in ids)):
             continue
