@@ -13,8 +13,29 @@ from smmp.motion import JointGoal, PoseGoal, TaskGoal
 
 
 def joint_indices(akr, names) -> np.ndarray:
-    order = list(akr.compiled.joint_names)
-    return np.array([order.index(n) for n in names], dtype=int)
+    """Indices of the joints ``names`` in ``q`` (read-only). Kept per model and names: IK asks
+    for a joint goal's indices at every iteration of every seed."""
+    key = ("joint_indices", tuple(names))
+    idx = akr.compiled.cache.get(key)
+    if idx is None:
+        order = list(akr.compiled.joint_names)
+        idx = np.array([order.index(n) for n in names], dtype=int)
+        idx.flags.writeable = False
+        akr.compiled.cache[key] = idx
+    return idx
+
+
+def _joint_rows(akr, names) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the joints ``names`` and the (constant, read-only) Jacobian of their values."""
+    key = ("joint_rows", tuple(names))
+    rows = akr.compiled.cache.get(key)
+    if rows is None:
+        idx = joint_indices(akr, names)
+        J = np.zeros((len(idx), akr.compiled.nq))
+        J[np.arange(len(idx)), idx] = 1.0
+        J.flags.writeable = False
+        rows = akr.compiled.cache[key] = (idx, J)
+    return rows
 
 
 def task_residual(akr, q: np.ndarray, goal: TaskGoal) -> tuple[np.ndarray, np.ndarray]:
@@ -23,11 +44,8 @@ def task_residual(akr, q: np.ndarray, goal: TaskGoal) -> tuple[np.ndarray, np.nd
     Joint goals: ``q[j] - value``. Position goals: world position error. Pose goals:
     ``log6(T_goal^-1 T(q))`` in the link's local frame, with ``Jlog6 @ J_local``.
     """
-    n = len(q)
     if isinstance(goal, JointGoal):
-        idx = joint_indices(akr, goal.joints)
-        J = np.zeros((len(idx), n))
-        J[np.arange(len(idx)), idx] = 1.0
+        idx, J = _joint_rows(akr, goal.joints)
         return q[idx] - np.asarray(goal.values), J
     T = akr.compiled.link_pose(q, goal.link)
     if goal.position_only:

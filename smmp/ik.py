@@ -31,14 +31,6 @@ class IKSettings:
     stall_iterations: int = 12  # give up after this many iterations without 1% progress
 
 
-def _stacked(akr, q, goal):
-    r, J = task_residual(akr, q, goal)
-    if akr.chain_dim > 0:
-        rc, Jc = akr.chain_terms(q)
-        r, J = np.concatenate([rc, r]), np.vstack([Jc, J])
-    return r, J
-
-
 def _tight(goal: TaskGoal, margin: float) -> TaskGoal:
     import dataclasses
 
@@ -200,9 +192,18 @@ class _Flight:
 
 
 def _stacked_many(akr, Q: np.ndarray, goal) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_stacked` at every row of ``Q``: residuals (m, k) and Jacobians (m, k, nq)."""
-    terms = [_stacked(akr, q, goal) for q in Q]
-    return np.array([r for r, _ in terms]), np.array([J for _, J in terms])
+    """The chain residual above the task residual at every row of ``Q`` (m >= 1), with their
+    Jacobians: (m, k) and (m, k, nq), written in place row by row (IK's hot path)."""
+    chain = akr.chain_dim
+    R = J = None
+    for i, q in enumerate(Q):
+        r, Jt = task_residual(akr, q, goal)
+        if R is None:
+            R, J = np.empty((len(Q), chain + len(r))), np.empty((len(Q), chain + len(r), len(q)))
+        R[i, chain:], J[i, chain:] = r, Jt
+        if chain:
+            R[i, :chain], J[i, :chain] = akr.chain_terms(q)
+    return R, J
 
 
 def _goals_reached(akr, Q: np.ndarray, goal) -> np.ndarray:
