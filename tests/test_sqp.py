@@ -382,6 +382,27 @@ def test_qpsolvers_backends_solve_the_same_sqp_as_piqp():
     assert r.feasible and np.max(np.abs(r.x.reshape(20, -1)[1] - x0.reshape(20, -1)[1])) < 1e-6
 
 
+def test_a_qpsolvers_solver_gets_the_time_left_as_its_own_time_limit(monkeypatch):
+    # one QP of a slow solver must not outlast the budget (HiGHS took minutes on one door QP)
+    pytest.importorskip("highspy")
+    import qpsolvers
+    from smmp.optim import bench_sqp
+
+    problem, x0 = bench_sqp.build_problem(20)
+    asked = []
+
+    def stalls_until_its_limit(qp, solver, initvals=None, **options):
+        asked.append((solver, options))
+        time.sleep(options["time_limit"])
+        return qpsolvers.Solution(qp)  # nothing found
+
+    monkeypatch.setattr(qpsolvers, "solve_problem", stalls_until_its_limit)
+    t0 = time.perf_counter()
+    r = solve_sqp(problem, x0, SQPSettings(qp_solver="qpsolvers:highs", time_limit_s=0.3))
+    assert r.status == "time_limit" and time.perf_counter() - t0 < 1.0
+    assert len(asked) == 1 and asked[0][0] == "highs" and 0 < asked[0][1]["time_limit"] <= 0.3
+
+
 @pytest.mark.parametrize("name, fragment", [
     ("gurobi", "'gurobi' is not one of: piqp, osqp, qpsolvers:NAME"),
     ("qpsolvers:nosuch", "qpsolvers has no solver 'nosuch'; it knows: clarabel,"),

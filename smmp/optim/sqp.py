@@ -778,6 +778,10 @@ QPSOLVERS_PACKAGES = {"clarabel": "clarabel", "highs": "highspy", "proxqp": "pro
                       "osqp": "osqp", "piqp": "piqp", "gurobi": "gurobipy", "mosek": "mosek", "hpipm": "hpipm-python",
                       "qpswift": "qpSWIFT", "kvxopt": "kvxopt", "copt": "coptpy", "qpax": "qpax"}
 QP_SOLVERS = ("piqp", "osqp")  # the fast paths; anything else is "qpsolvers:NAME"
+#: the keyword argument (seconds) through which qpsolvers passes a time limit on to a
+#: solver, for the solvers that have one (each solver's own settings name)
+QPSOLVERS_TIME_LIMIT = {"highs": "time_limit", "clarabel": "time_limit", "osqp": "time_limit",
+                        "scs": "time_limit_secs", "gurobi": "TimeLimit"}
 
 
 def qp_solver_problem(name: str) -> str:
@@ -812,8 +816,10 @@ class _QpsolversQP(_SplitQP):
     ``G z <= h`` (their finite sides), equality rows ``A z = b``, bounds stay bounds. Each
     QP is a new ``solve_problem`` call (qpsolvers keeps no solver between calls), warm
     started from the previous QP's solution (``initvals``; solvers that cannot use it
-    ignore it). ``osqp_settings`` are passed to the solver as keyword arguments. No time
-    limit: the loop's deadline applies between solves.
+    ignore it). ``osqp_settings`` are passed to the solver as keyword arguments. The time
+    left before the loop's deadline is passed on as the solver's own time limit where it
+    has one (:data:`QPSOLVERS_TIME_LIMIT`; HiGHS took minutes on one door QP without it);
+    for the others the deadline applies between solves only.
     """
 
     def __init__(self, problem, eq, ineq, settings):
@@ -834,13 +840,20 @@ class _QpsolversQP(_SplitQP):
         A = Gr[rows_eq].tocsc() if len(rows_eq) else None
         b = u[rows_eq] if len(rows_eq) else None
         qp = qpsolvers.Problem(self._Pfull, self.q.copy(), ineq, h, A, b, xl, xu)
+        options = dict(self.settings.osqp_settings)
+        limit = QPSOLVERS_TIME_LIMIT.get(self.name)
+        if limit is not None:
+            options[limit] = min(max(float(time_limit), 1e-3), float(options.get(limit, np.inf)))
+        t0 = time.perf_counter()
         try:
             with warnings.catch_warnings():  # "warm-start values are not available for this solver", per QP
                 warnings.filterwarnings("ignore", message=".*warm.start.*", category=UserWarning)
-                sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **self.settings.osqp_settings)
+                sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **options)
         except Exception as exc:  # a backend's own error on this QP: a failed solve, not a crash
             return _QPResult(None, None, f"{self.name}: {type(exc).__name__}: {exc}"[:200], 0)
         if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):
+            if time.perf_counter() - t0 >= time_limit:
+                return _QPResult(None, None, "time limit reached", 0)
             return _QPResult(None, None, f"{self.name}: no solution", 0)
         self._x = np.array(sol.x, dtype=float)
         return _QPResult(self._x.copy(), None, "solved", 0)
