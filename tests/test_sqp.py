@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from smmp.optim import sqp
+from smmp.optim import bench_sqp, sqp
 from smmp.optim.sqp import (
     ConstraintGroup,
     LinearConstraints,
@@ -244,6 +244,24 @@ def test_trust_region_shrinks_on_a_bad_model():
         if nxt is not None and not nxt.soc and nxt.penalty == result.history[i].penalty:
             assert nxt.trust_region == pytest.approx(0.5 * result.history[i].trust_region)
     assert not result.converged
+
+
+def test_a_rejected_step_is_never_solved_again_in_a_region_that_contains_it():
+    # halving the region until it cuts the rejected step, at once: a region the step did
+    # not reach would give the same QP step and the same rejection
+    problem, x0 = bench_sqp.build_problem(10)
+    result = solve_sqp(problem, x0, SQPSettings(qp_solver="piqp"))
+    assert result.converged
+    plain = [h for h in result.history if not h.soc]  # a correction re-solves the same region
+    pairs = [(h, nxt) for h, nxt in zip(plain, plain[1:])
+             if not h.accepted and np.isfinite(h.ratio) and nxt.iteration == h.iteration and nxt.penalty == h.penalty]
+    assert pairs, "expected rejected steps"
+    short = 0
+    for h, nxt in pairs:
+        assert nxt.trust_region < h.step  # cuts the step
+        assert nxt.trust_region >= 0.5 * min(h.step, h.trust_region) - 1e-12  # no smaller than halving gives
+        short += h.step < 0.5 * h.trust_region
+    assert short, "expected a rejected step the region did not reach"
 
 
 def test_trust_region_expands_after_good_steps():

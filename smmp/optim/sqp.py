@@ -305,6 +305,7 @@ class QPRecord:
     accepted: bool
     qp_status: str
     soc: bool = False  # a second-order-correction re-solve of the previous trial
+    step: float = np.nan  # ‖x_new − x_k‖∞ of the QP's step (nan: the QP gave none)
 
 
 @dataclass
@@ -1033,7 +1034,8 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 predicted = merit - model
                 if predicted < s.min_approx_improve or predicted < s.min_approx_improve_frac * abs(merit):
                     if s.record_history:
-                        history.append(QPRecord(iterations, mu, delta, predicted, np.nan, np.nan, False, status))
+                        history.append(QPRecord(iterations, mu, delta, predicted, np.nan, np.nan, False, status,
+                                                step=float(np.max(np.abs(dx), initial=0.0))))
                     inner_done = True
                     break
                 t0 = time.perf_counter()
@@ -1048,7 +1050,8 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 ratio = actual / predicted
                 accepted = ratio >= s.improve_ratio_threshold
                 if s.record_history:
-                    history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio, accepted, status))
+                    history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio, accepted, status,
+                                            step=float(np.max(np.abs(dx), initial=0.0))))
                 if (not accepted and s.second_order_correction and eq.m and np.isfinite(merit_new)
                         and float(w_eq @ (np.abs(tv_eq) - np.abs(lin_eq)))
                         > 0.5 * (merit_new - model) / mu):
@@ -1079,12 +1082,19 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                                 accepted = ratio >= s.improve_ratio_threshold
                                 if s.record_history:
                                     history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio,
-                                                            accepted, res2.info.status, soc=True))
+                                                            accepted, res2.info.status, soc=True,
+                                                            step=float(np.max(np.abs(x_soc - x), initial=0.0))))
                                 if accepted:
                                     x_new = x_soc
                                     dx = x_new - x
                 if not accepted:
+                    # A region the rejected step did not reach gives the same QP step again
+                    # (it was not one of the QP's active rows): shrink at once to the first
+                    # region that cuts the step, the one halving QP by QP would reach.
+                    reach = float(np.max(np.abs(dx), initial=0.0))
                     delta *= s.trust_shrink
+                    while delta >= reach and delta >= s.trust_region_min:
+                        delta *= s.trust_shrink
                     if delta < s.trust_region_min:
                         inner_done = True
                         break
