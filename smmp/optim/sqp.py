@@ -244,7 +244,7 @@ class SQPSettings:
     the inner loop can give up while a step smaller than the tolerance would still fix a
     violation (a 1 m lever turns 0.01 rad into 1 cm), and with 1e-4 every stall costs
     ~3 extra rejected QP solves (×0.5 from 1e-3) for steps far below anything that
-    matters physically. Measured (``python -m smmp_trajopt.bench_sqp`` variants, 31
+    matters physically. Measured (variants of ``python -m smmp.optim.bench_sqp``, 31
     random obstacle layouts, a third of them infeasible): success was identical for
     1e-4, 1e-3 and 1e-2, the worst case took 108 / 51 / 31 QP solves.
     """
