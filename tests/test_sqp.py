@@ -404,7 +404,6 @@ def test_a_qpsolvers_solver_gets_the_time_left_as_its_own_time_limit(monkeypatch
     # one QP of a slow solver must not outlast the budget (HiGHS took minutes on one door QP)
     pytest.importorskip("highspy")
     import qpsolvers
-    from smmp.optim import bench_sqp
 
     problem, x0 = bench_sqp.build_problem(20)
     asked = []

@@ -1026,6 +1026,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                     continue
                 x_new = np.clip(res.x[:N], lb, ub)
                 dx = x_new - x
+                qp_step = float(np.max(np.abs(dx), initial=0.0))
                 # model merit at x_new
                 lin_eq = eq_v + eq.J @ dx
                 lin_in = in_v + ineq.J @ dx
@@ -1035,7 +1036,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 if predicted < s.min_approx_improve or predicted < s.min_approx_improve_frac * abs(merit):
                     if s.record_history:
                         history.append(QPRecord(iterations, mu, delta, predicted, np.nan, np.nan, False, status,
-                                                step=float(np.max(np.abs(dx), initial=0.0))))
+                                                step=qp_step))
                     inner_done = True
                     break
                 t0 = time.perf_counter()
@@ -1051,7 +1052,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 accepted = ratio >= s.improve_ratio_threshold
                 if s.record_history:
                     history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio, accepted, status,
-                                            step=float(np.max(np.abs(dx), initial=0.0))))
+                                            step=qp_step))
                 if (not accepted and s.second_order_correction and eq.m and np.isfinite(merit_new)
                         and float(w_eq @ (np.abs(tv_eq) - np.abs(lin_eq)))
                         > 0.5 * (merit_new - model) / mu):
@@ -1091,9 +1092,8 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                     # A region the rejected step did not reach gives the same QP step again
                     # (it was not one of the QP's active rows): shrink at once to the first
                     # region that cuts the step, the one halving QP by QP would reach.
-                    reach = float(np.max(np.abs(dx), initial=0.0))
                     delta *= s.trust_shrink
-                    while delta >= reach and delta >= s.trust_region_min:
+                    while delta >= qp_step and delta >= s.trust_region_min:
                         delta *= s.trust_shrink
                     if delta < s.trust_region_min:
                         inner_done = True
