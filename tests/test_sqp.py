@@ -420,6 +420,26 @@ def test_a_qpsolvers_solver_gets_the_time_left_as_its_own_time_limit(monkeypatch
     assert len(asked) == 1 and asked[0][0] == "highs" and 0 < asked[0][1]["time_limit"] <= 0.3
 
 
+@pytest.mark.parametrize("outcome, text, status", [
+    (sqp.QPOutcome.TIME_LIMIT, "piqp: stopped", "time_limit"),  # the kind decides, whatever the words
+    (sqp.QPOutcome.FAILED, "no time limit was set", "infeasible"),  # ... and words alone decide nothing
+])
+def test_the_sqp_reads_a_qp_s_outcome_kind_not_its_text(monkeypatch, outcome, text, status):
+    problem, x0 = bench_sqp.build_problem(20)
+    monkeypatch.setattr(sqp._PIQPQP, "solve", lambda self, limit, changed: sqp._QPResult(None, outcome, text))
+    r = solve_sqp(problem, x0, SQPSettings(qp_solver="piqp", max_iterations=5, penalty_max=1.0))
+    assert r.status == status
+
+
+def test_each_qp_solver_s_infeasible_status_is_the_infeasible_kind():
+    # x >= 1 and x <= -1 as hard linear rows: the projection QP (OSQP) proves it infeasible
+    A = sp.csr_matrix(np.array([[1.0], [1.0]]))
+    problem = SQPProblem(P=sp.identity(1), linear=LinearConstraints(A, np.array([1.0, -np.inf]),
+                                                                   np.array([np.inf, -1.0])))
+    res = sqp._project_linear(problem, np.zeros(1), np.full(1, -np.inf), np.full(1, np.inf), SQPSettings(), 5.0)
+    assert res.outcome is sqp.QPOutcome.INFEASIBLE and res.x is None and not res.usable
+
+
 @pytest.mark.parametrize("name, fragment", [
     ("gurobi", "'gurobi' is not one of: piqp, osqp, qpsolvers:NAME"),
     ("qpsolvers:nosuch", "qpsolvers has no solver 'nosuch'; it knows: clarabel,"),

@@ -95,15 +95,24 @@ class _BroadPhase:
                     self.support[j, model.joints[s].idx_v] = 1.0
 
     def poses(self, c: CompiledModel, Q: np.ndarray) -> np.ndarray:
-        """``(m, joints, 4, 4)`` world placements of the geometry-carrying joints at each row of ``Q``."""
+        """``(m, joints, 4, 4)`` world placements of the geometry-carrying joints at each row of ``Q``.
+
+        The placements are read through references into ``c.data.oMi`` taken once per
+        model (forward kinematics updates them in place): indexing ``data.oMi`` costs
+        three times as much as reading a held placement."""
         model, data = c.model, c.data
-        H = np.empty((len(Q), len(self.joints), 4, 4))
-        joints = self.joints.tolist()
+        placements = self._placements(data)
+        H = np.empty((len(Q), len(placements), 4, 4))
         for i, q in enumerate(Q):
             pin.forwardKinematics(model, data, q)
-            oMi = data.oMi
-            H[i] = [oMi[j].homogeneous for j in joints]
+            H[i] = [M.homogeneous for M in placements]
         return H
+
+    def _placements(self, data) -> list:
+        """References to the geometry-carrying joints' entries of ``data.oMi``."""
+        if getattr(self, "_placements_of", None) is not data:
+            self._placements_of, self._held = data, [data.oMi[j] for j in self.joints.tolist()]
+        return self._held
 
     def lower_bounds(self, H: np.ndarray) -> np.ndarray:
         """``(m, pairs)`` lower bounds of every pair's separation at each configuration of ``H``."""

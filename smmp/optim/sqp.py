@@ -37,6 +37,7 @@ Jacobian callbacks are where the robot lives: see :class:`ConstraintGroup`.
 
 from __future__ import annotations
 
+import enum
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -308,18 +309,28 @@ class QPRecord:
     step: float = np.nan  # ‖x_new − x_k‖∞ of the QP's step (nan: the QP gave none)
 
 
+class SQPStatus(enum.StrEnum):
+    """How :func:`solve_sqp` ended (a string: it is written to result files as it is)."""
+
+    CONVERGED = "converged"
+    INFEASIBLE = "infeasible"
+    ITERATION_LIMIT = "iteration_limit"
+    TIME_LIMIT = "time_limit"
+
+
 @dataclass
 class SQPResult:
     """Outcome of :func:`solve_sqp`. ``x`` is the last accepted iterate (never a rejected
-    trial point). ``status``: ``"converged"`` (constraints within tolerance and the inner
-    loop converged), ``"infeasible"`` (penalty at its maximum and constraints still
-    violated, or the hard linear constraints/bounds are inconsistent), ``"iteration_limit"``,
-    ``"time_limit"``. ``feasible`` says whether ``x`` satisfies every group within the
+    trial point). ``status`` (:class:`SQPStatus`): ``"converged"`` (constraints within
+    tolerance and the inner loop converged), ``"infeasible"`` (penalty at its maximum and
+    constraints still violated, or the hard linear constraints/bounds are inconsistent),
+    ``"iteration_limit"``, ``"time_limit"`` (also when a QP hit the time left: its
+    :class:`QPOutcome`, whatever the solver's words). ``feasible`` says whether ``x`` satisfies every group within the
     tolerance regardless of status (an iteration-limited result can still be usable).
     """
 
     x: np.ndarray
-    status: str
+    status: SQPStatus
     converged: bool
     feasible: bool
     violations: dict[str, float]
@@ -681,20 +692,59 @@ class _QP:
             else:
                 self.solver.update(q=self.q.copy(), l=self.l.copy(), u=self.u.copy())
             self.solver.update_settings(time_limit=tl)
-        res = self.solver.solve(raise_error=False)
-        return res
+        return _osqp_result(self.solver.solve(raise_error=False))
 
 
+class QPOutcome(enum.Enum):
+    """What one QP solve ended in, whichever solver ran it (its own words go in the text)."""
+
+    SOLVED = "solved"
+    INACCURATE = "solved inaccurate"
+    ITERATION_LIMIT = "maximum iterations reached"  # the iterate is still a step to try
+    TIME_LIMIT = "time limit reached"
+    INFEASIBLE = "infeasible"
+    FAILED = "failed"  # the solver's own error, or no solution and no reason
+
+    @property
+    def gives_step(self) -> bool:
+        """The solver's point is a step the SQP may try (an iteration-limited interior
+        point is one; an infeasible or failed solve leaves nothing to try)."""
+        return self in (QPOutcome.SOLVED, QPOutcome.INACCURATE, QPOutcome.ITERATION_LIMIT)
+
+
+@dataclass(frozen=True)
 class _QPResult:
-    """The parts of an OSQP result the solver loop reads (for other QP solvers)."""
+    """One QP solve as the SQP loop reads it: the solver's point (None without one), the
+    outcome kind, the solver's own status text (for the history) and its iterations."""
 
-    class _Info:
-        def __init__(self, status: str, iters: int):
-            self.status = status
-            self.iter = iters
+    x: np.ndarray | None
+    outcome: QPOutcome
+    text: str
+    iterations: int = 0
 
-    def __init__(self, x, y, status: str, iters: int):
-        self.x, self.y, self.info = x, y, self._Info(status, iters)
+    @property
+    def usable(self) -> bool:
+        return self.outcome.gives_step and self.x is not None and bool(np.all(np.isfinite(self.x)))
+
+
+#: OSQP's statuses by kind (the rest — non-convex, interrupted, unsolved — are failures)
+_OSQP_OUTCOMES = {
+    osqp.SolverStatus.OSQP_SOLVED: QPOutcome.SOLVED,
+    osqp.SolverStatus.OSQP_SOLVED_INACCURATE: QPOutcome.INACCURATE,
+    osqp.SolverStatus.OSQP_MAX_ITER_REACHED: QPOutcome.ITERATION_LIMIT,
+    osqp.SolverStatus.OSQP_TIME_LIMIT_REACHED: QPOutcome.TIME_LIMIT,
+    osqp.SolverStatus.OSQP_PRIMAL_INFEASIBLE: QPOutcome.INFEASIBLE,
+    osqp.SolverStatus.OSQP_PRIMAL_INFEASIBLE_INACCURATE: QPOutcome.INFEASIBLE,
+    osqp.SolverStatus.OSQP_DUAL_INFEASIBLE: QPOutcome.INFEASIBLE,
+    osqp.SolverStatus.OSQP_DUAL_INFEASIBLE_INACCURATE: QPOutcome.INFEASIBLE,
+}
+
+
+def _osqp_result(res) -> _QPResult:
+    """An OSQP result as a :class:`_QPResult` (its point kept only where it is one)."""
+    outcome = _OSQP_OUTCOMES.get(osqp.SolverStatus(res.info.status_val), QPOutcome.FAILED)
+    x = np.asarray(res.x, dtype=float) if outcome.gives_step and res.x is not None else None
+    return _QPResult(x, outcome, str(res.info.status), int(res.info.iter))
 
 
 class _SplitQP(_QP):
@@ -764,11 +814,11 @@ class _PIQPQP(_SplitQP):
                                G=G if matrix_changed else None, h_l=l, h_u=u, x_l=xl, x_u=xu)
         status = self.solver.solve()
         res = self.solver.result
-        name = {piqp.PIQP_SOLVED: "solved", piqp.PIQP_MAX_ITER_REACHED: "maximum iterations reached",
-                piqp.PIQP_PRIMAL_INFEASIBLE: "primal infeasible", piqp.PIQP_DUAL_INFEASIBLE: "dual infeasible",
-                }.get(status, f"piqp {status}")
-        x = np.array(res.x) if status in (piqp.PIQP_SOLVED, piqp.PIQP_MAX_ITER_REACHED) else None
-        return _QPResult(x, None, name, int(res.info.iter))
+        outcome = {piqp.PIQP_SOLVED: QPOutcome.SOLVED, piqp.PIQP_MAX_ITER_REACHED: QPOutcome.ITERATION_LIMIT,
+                   piqp.PIQP_PRIMAL_INFEASIBLE: QPOutcome.INFEASIBLE, piqp.PIQP_DUAL_INFEASIBLE: QPOutcome.INFEASIBLE,
+                   }.get(status, QPOutcome.FAILED)
+        x = np.array(res.x) if outcome.gives_step else None
+        return _QPResult(x, outcome, f"piqp: {getattr(status, 'name', status)}", int(res.info.iter))
 
 
 QPSOLVERS_PREFIX = "qpsolvers:"
@@ -851,16 +901,13 @@ class _QpsolversQP(_SplitQP):
                 warnings.filterwarnings("ignore", message=".*warm.start.*", category=UserWarning)
                 sol = qpsolvers.solve_problem(qp, solver=self.name, initvals=self._x, **options)
         except Exception as exc:  # a backend's own error on this QP: a failed solve, not a crash
-            return _QPResult(None, None, f"{self.name}: {type(exc).__name__}: {exc}"[:200], 0)
+            return _QPResult(None, QPOutcome.FAILED, f"{self.name}: {type(exc).__name__}: {exc}"[:200])
         if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):
-            if time.perf_counter() - t0 >= time_limit:
-                return _QPResult(None, None, "time limit reached", 0)
-            return _QPResult(None, None, f"{self.name}: no solution", 0)
+            if time.perf_counter() - t0 >= time_limit:  # qpsolvers reports no reason: the clock tells
+                return _QPResult(None, QPOutcome.TIME_LIMIT, f"{self.name}: no solution within its time limit")
+            return _QPResult(None, QPOutcome.FAILED, f"{self.name}: no solution")
         self._x = np.array(sol.x, dtype=float)
-        return _QPResult(self._x.copy(), None, "solved", 0)
-
-
-_OK_QP = {"solved", "solved inaccurate", "maximum iterations reached"}
+        return _QPResult(self._x.copy(), QPOutcome.SOLVED, f"{self.name}: solved")
 
 
 def _lin_violation(problem: SQPProblem, x: np.ndarray) -> float:
@@ -884,8 +931,7 @@ def _project_linear(problem: SQPProblem, x0, lb, ub, settings, time_limit):
         sp.identity(N, format="csc"), -x0.copy(), A, l, u, verbose=False,
         eps_abs=1e-7, eps_rel=1e-7, polishing=True, max_iter=20000, time_limit=max(time_limit, 1e-6),
     )
-    res = solver.solve(raise_error=False)
-    return res
+    return _osqp_result(solver.solve(raise_error=False))
 
 
 def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None = None) -> SQPResult:
@@ -926,7 +972,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
         feasible = mv <= s.constraint_tolerance
         cost, _ = quadratic_cost(P, c, x)
         return SQPResult(
-            x=x.copy(), status=status, converged=(status == "converged"), feasible=feasible,
+            x=x.copy(), status=status, converged=(status is SQPStatus.CONVERGED), feasible=feasible,
             violations=viol, max_violation=mv, linear_violation=_lin_violation(problem, x),
             cost=cost, merit=merit, penalty=mu, iterations=iterations, qp_solves=qp_solves,
             time_s=time.perf_counter() - t_start, callback_time_s=t_cb, qp_time_s=t_qp,
@@ -942,13 +988,13 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
         res = _project_linear(problem, x, lb, ub, s, deadline - time.perf_counter())
         t_qp += time.perf_counter() - t0
         qp_solves += 1
-        if res.info.status not in ("solved", "solved inaccurate"):
+        if res.outcome not in (QPOutcome.SOLVED, QPOutcome.INACCURATE) or not res.usable:
             # evaluate at the clipped guess so the report carries violations
             ev, iv = np.zeros(eq.m), np.zeros(ineq.m)
             eq.eval_full(x, ev, np.zeros(eq.nnz))
             ineq.eval_full(x, iv, np.zeros(ineq.nnz))
-            status = "time_limit" if "time limit" in res.info.status else "infeasible"
-            return finish(x, status, f"hard linear constraints/bounds: {res.info.status}", np.nan,
+            status = SQPStatus.TIME_LIMIT if res.outcome is QPOutcome.TIME_LIMIT else SQPStatus.INFEASIBLE
+            return finish(x, status, f"hard linear constraints/bounds: {res.text}", np.nan,
                           s.penalty_initial, ev, iv)
         x = np.clip(res.x, lb, ub)
 
@@ -994,7 +1040,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
         inner_done = False
         while not inner_done:
             if iterations >= s.max_iterations:
-                return finish(x, "iteration_limit", f"{iterations} iterations", merit, mu, eq_v, in_v)
+                return finish(x, SQPStatus.ITERATION_LIMIT, f"{iterations} iterations", merit, mu, eq_v, in_v)
             iterations += 1
             # convexify at x
             eq.J.data[:] = eq_J
@@ -1005,17 +1051,17 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
             while True:  # trust-region loop
                 remaining = deadline - time.perf_counter()
                 if remaining <= 0:
-                    return finish(x, "time_limit", f"time limit {s.time_limit_s} s", merit, mu, eq_v, in_v)
+                    return finish(x, SQPStatus.TIME_LIMIT, f"time limit {s.time_limit_s} s", merit, mu, eq_v, in_v)
                 qp.set_box(np.maximum(lb, x - delta), np.minimum(ub, x + delta))
                 t0 = time.perf_counter()
                 res = qp.solve(remaining, matrix_changed)
                 t_qp += time.perf_counter() - t0
                 matrix_changed = False
                 qp_solves += 1
-                status = res.info.status
-                if status not in _OK_QP or res.x is None or not np.all(np.isfinite(res.x[:N])):
-                    if "time limit" in status:
-                        return finish(x, "time_limit", f"time limit {s.time_limit_s} s (in QP)", merit, mu, eq_v, in_v)
+                status = res.text
+                if not res.usable:
+                    if res.outcome is QPOutcome.TIME_LIMIT:
+                        return finish(x, SQPStatus.TIME_LIMIT, f"time limit {s.time_limit_s} s (in QP)", merit, mu, eq_v, in_v)
                     # a QP failure at x_k is a numerical problem: shrink and retry
                     if s.record_history:
                         history.append(QPRecord(iterations, mu, delta, np.nan, np.nan, np.nan, False, status))
@@ -1070,7 +1116,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                         t_qp += time.perf_counter() - t0
                         qp_solves += 1
                         qp.set_rhs(eq_rhs, in_rhs)
-                        if res2.info.status in _OK_QP and res2.x is not None and np.all(np.isfinite(res2.x[:N])):
+                        if res2.usable:
                             x_soc = np.clip(res2.x[:N], lb, ub)
                             f_soc, _ = quadratic_cost(P, c, x_soc)
                             t0 = time.perf_counter()
@@ -1083,7 +1129,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                                 accepted = ratio >= s.improve_ratio_threshold
                                 if s.record_history:
                                     history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio,
-                                                            accepted, res2.info.status, soc=True,
+                                                            accepted, res2.text, soc=True,
                                                             step=float(np.max(np.abs(x_soc - x), initial=0.0))))
                                 if accepted:
                                     x_new = x_soc
@@ -1124,10 +1170,10 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 break
         # inner loop converged at this penalty
         if max_viol(eq_v, in_v) <= s.constraint_tolerance:
-            return finish(x, "converged", "constraints satisfied, step/improvement small", merit, mu, eq_v, in_v)
+            return finish(x, SQPStatus.CONVERGED, "constraints satisfied, step/improvement small", merit, mu, eq_v, in_v)
         if mu * s.penalty_increase > s.penalty_max * (1 + 1e-12):
             return finish(
-                x, "infeasible",
+                x, SQPStatus.INFEASIBLE,
                 f"constraints still violated (max {max_viol(eq_v, in_v):.3g}) at the maximum penalty {mu:g}",
                 merit, mu, eq_v, in_v,
             )
