@@ -324,9 +324,10 @@ class SQPResult:
     trial point). ``status`` (:class:`SQPStatus`): ``"converged"`` (constraints within
     tolerance and the inner loop converged), ``"infeasible"`` (penalty at its maximum and
     constraints still violated, or the hard linear constraints/bounds are inconsistent),
-    ``"iteration_limit"``, ``"time_limit"`` (also when a QP hit the time left: its
-    :class:`QPOutcome`, whatever the solver's words). ``feasible`` says whether ``x`` satisfies every group within the
-    tolerance regardless of status (an iteration-limited result can still be usable).
+    ``"iteration_limit"``, ``"time_limit"`` (also when a QP ran out of the time left, as its
+    :class:`QPOutcome` says, whatever the solver's words). ``feasible`` says whether ``x``
+    satisfies every group within the tolerance regardless of status (an iteration-limited
+    result can still be usable).
     """
 
     x: np.ndarray
