@@ -431,7 +431,7 @@ def test_the_sqp_reads_a_qp_s_outcome_kind_not_its_text(monkeypatch, outcome, te
     assert r.status == status
 
 
-def test_each_qp_solver_s_infeasible_status_is_the_infeasible_kind():
+def test_osqp_s_infeasible_status_is_the_infeasible_kind():
     # x >= 1 and x <= -1 as hard linear rows: the projection QP (OSQP) proves it infeasible
     A = sp.csr_matrix(np.array([[1.0], [1.0]]))
     problem = SQPProblem(P=sp.identity(1), linear=LinearConstraints(A, np.array([1.0, -np.inf]),
