@@ -87,3 +87,14 @@ def test_editing_one_parameter_of_a_stack_file_replans_exactly_that_stacks_trial
 
     assert main(argv) == 0  # unchanged: nothing runs
     assert "0 to run" in capsys.readouterr()[1]
+
+
+def test_compare_runs_every_method_seed_by_seed_so_a_drifting_machine_slows_them_alike(tmp_path, capsys):
+    for name in ("first", "second"):
+        (tmp_path / f"{name}.toml").write_text('method = "akr"\n[motion_backend]\nretries = 1\n')
+    argv = ["compare", "--problems", "rigid_pick_place", "--methods", "none", "--stack", str(tmp_path / "first.toml"),
+            "--stack", str(tmp_path / "second.toml"), "--trials", "2", "--time-budget", "0.1", "--jobs", "1",
+            "--out", str(tmp_path / "cmp")]
+    assert main(argv) == 0
+    order = re.findall(r"\] rigid_pick_place (\w+) seed (\d+)", capsys.readouterr()[1])
+    assert order == [("first", "0"), ("second", "0"), ("first", "1"), ("second", "1")]

@@ -219,9 +219,13 @@ def run(args) -> int:
         raise SmmpError(f"--problems: several folders hold a problem named {twice[0]!r}; "
                         "trials are kept by problem name, so give each one once")
     hashes = {p: scene_hash(p) for p in problems}
+    # seed by seed, every method in turn: a machine whose speed drifts while the benchmark
+    # runs (measured here: up to 2x within an hour) then slows every method alike, where
+    # running one method's trials after another's put the drift into their ratio
     trials = [Trial(p, name, seed, names[p], trial_config(hashes[p], specs[name]["stack"], settings, seed, registry))
-              for p in problems for name in specs
-              for seed in range(args.seed, args.seed + (1 if Path(p).name in family_of else args.trials))]
+              for p in problems
+              for seed in range(args.seed, args.seed + (1 if Path(p).name in family_of else args.trials))
+              for name in specs]
     run_benchmark(trials, specs, out, jobs=args.jobs, settings=settings, progress=stderr_progress,
                   executor=executor, retry_crashed=args.retry_crashed)
     wanted = {(t.key, t.config_hash) for t in trials}
