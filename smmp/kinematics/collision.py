@@ -93,6 +93,7 @@ class _BroadPhase:
             for s in model.supports[j]:
                 if s > 0:
                     self.support[j, model.joints[s].idx_v] = 1.0
+        self._placements_of, self._held = None, []  # see _placements
 
     def poses(self, c: CompiledModel, Q: np.ndarray) -> np.ndarray:
         """``(m, joints, 4, 4)`` world placements of the geometry-carrying joints at each row of ``Q``.
@@ -110,7 +111,7 @@ class _BroadPhase:
 
     def _placements(self, data) -> list:
         """References to the geometry-carrying joints' entries of ``data.oMi``."""
-        if getattr(self, "_placements_of", None) is not data:
+        if self._placements_of is not data:
             self._placements_of, self._held = data, [data.oMi[j] for j in self.joints.tolist()]
         return self._held
 

@@ -1059,13 +1059,12 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 t_qp += time.perf_counter() - t0
                 matrix_changed = False
                 qp_solves += 1
-                status = res.text
                 if not res.usable:
                     if res.outcome is QPOutcome.TIME_LIMIT:
                         return finish(x, SQPStatus.TIME_LIMIT, f"time limit {s.time_limit_s} s (in QP)", merit, mu, eq_v, in_v)
                     # a QP failure at x_k is a numerical problem: shrink and retry
                     if s.record_history:
-                        history.append(QPRecord(iterations, mu, delta, np.nan, np.nan, np.nan, False, status))
+                        history.append(QPRecord(iterations, mu, delta, np.nan, np.nan, np.nan, False, res.text))
                     delta *= s.trust_shrink
                     if delta < s.trust_region_min:
                         inner_done = True
@@ -1082,7 +1081,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 predicted = merit - model
                 if predicted < s.min_approx_improve or predicted < s.min_approx_improve_frac * abs(merit):
                     if s.record_history:
-                        history.append(QPRecord(iterations, mu, delta, predicted, np.nan, np.nan, False, status,
+                        history.append(QPRecord(iterations, mu, delta, predicted, np.nan, np.nan, False, res.text,
                                                 step=qp_step))
                     inner_done = True
                     break
@@ -1098,7 +1097,7 @@ def solve_sqp(problem: SQPProblem, x0: np.ndarray, settings: SQPSettings | None 
                 ratio = actual / predicted
                 accepted = ratio >= s.improve_ratio_threshold
                 if s.record_history:
-                    history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio, accepted, status,
+                    history.append(QPRecord(iterations, mu, delta, predicted, actual, ratio, accepted, res.text,
                                             step=qp_step))
                 if (not accepted and s.second_order_correction and eq.m and np.isfinite(merit_new)
                         and float(w_eq @ (np.abs(tv_eq) - np.abs(lin_eq)))
