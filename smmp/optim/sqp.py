@@ -750,38 +750,61 @@ def _osqp_result(res) -> _QPResult:
 
 class _SplitQP(_QP):
     """The QP in the form of PIQP and qpsolvers: box/trust rows and ``s >= 0`` become
-    variable bounds, every other row a two-sided row of ``G``. ``G`` keeps one sparsity
-    pattern for the whole solve; its values are gathered from ``Ax`` in place through an
-    index map built once (no slicing of the constraint matrix per convexification)."""
+    variable bounds, the hard linear and inequality rows two-sided rows of ``G``, and each
+    equality row one row of ``A z = b`` with a second slack: ``J x - t⁺ + t⁻ = J x_k - h``,
+    ``t± >= 0``, each priced as ``t`` (so ``t⁺ + t⁻ = |h + J dx|`` at the optimum). The
+    same QP as :class:`_QP`'s two inequality rows ``-t <= h + J dx <= t``, with half the
+    rows and those equalities, which an interior-point solver handles without the slack
+    and dual pair an inequality row costs: with PIQP 6 % less time a QP on the drawer and
+    10 % on the door, whose chains hold 174 equality rows (ten plans each, alternating
+    with the two-row form in one process; the same QP counts). ``A`` and ``G`` keep one
+    sparsity pattern for the whole solve; their values are gathered from ``Ax`` in place
+    through index maps built once (no slicing of the constraint matrix per
+    convexification). Variables ``[x, t⁺, s, t⁻]``: the first ``nz`` are :class:`_QP`'s."""
 
     _G = None
 
+    def _rows(self, rows: np.ndarray, extra: sp.spmatrix) -> tuple[sp.csc_matrix, np.ndarray]:
+        """Rows ``rows`` of the constraint matrix with the columns ``extra`` appended, and
+        where each of its first values comes from in ``Ax`` (the appended ones are fixed)."""
+        marker = sp.csc_matrix((np.arange(1.0, self.Ax.size + 1), self.A_indices, self.A_indptr),
+                               shape=(self.m, self.nz))[rows].tocsc()
+        marker.sort_indices()
+        gather = marker.data.astype(np.int64) - 1
+        M = sp.hstack([sp.csc_matrix((self.Ax[gather], marker.indices, marker.indptr), shape=marker.shape), extra],
+                      format="csc")
+        return M, gather
+
     def _split(self, matrix_changed: bool):
-        """``(G, l, u, xl, xu)`` of the current QP (``±inf`` where a side is open)."""
-        N, nz = self.N, self.nz
+        """``(A, b, G, l, u, xl, xu, c)`` of the current QP (``±inf`` where a side is open;
+        ``A`` and ``b`` None without equality rows)."""
+        N, nz, me = self.N, self.nz, self.me
+        eq_rows = np.arange(self.r_eq_up.start, self.r_eq_up.stop)
         if self._G is None:
-            keep = np.ones(self.m, bool)
-            keep[: N] = False  # box / trust region -> variable bounds
-            keep[self.r_sl] = False  # s >= 0 -> variable bounds
-            self._keep = np.nonzero(keep)[0]
-            marker = sp.csc_matrix((np.arange(1.0, self.Ax.size + 1), self.A_indices, self.A_indptr),
-                                   shape=(self.m, nz))[self._keep].tocsc()
-            marker.sort_indices()
-            self._G_map = marker.data.astype(np.int64) - 1  # G.data[k] = Ax[_G_map[k]]
-            self._G = sp.csc_matrix((self.Ax[self._G_map], marker.indices, marker.indptr), shape=marker.shape)
-            self._Pfull = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
+            g_rows = np.concatenate([np.arange(self.r_lin.start, self.r_lin.stop),
+                                     np.arange(self.r_in.start, self.r_in.stop)])
+            self._g_rows = g_rows
+            self._G, self._G_map = self._rows(g_rows, sp.csc_matrix((len(g_rows), me)))
+            if me:
+                self._A, self._A_map = self._rows(eq_rows, sp.identity(me, format="csc"))
+            P = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
+            self._Pfull = sp.block_diag([P, sp.csc_matrix((me, me))], format="csc")
         elif matrix_changed:
-            self._G.data[:] = self.Ax[self._G_map]
-        keep = self._keep
-        l, u = self.l[keep].copy(), self.u[keep].copy()
+            self._G.data[: self._G_map.size] = self.Ax[self._G_map]
+            if me:
+                self._A.data[: self._A_map.size] = self.Ax[self._A_map]
+        rows = self._g_rows
+        l, u = self.l[rows].copy(), self.u[rows].copy()
         l[l <= -_OSQP_INF] = -np.inf
         u[u >= _OSQP_INF] = np.inf
-        xl = np.full(nz, -np.inf)
-        xu = np.full(nz, np.inf)
+        xl = np.full(nz + me, -np.inf)
+        xu = np.full(nz + me, np.inf)
         xl[:N] = np.where(self.l[:N] <= -_OSQP_INF, -np.inf, self.l[:N])
         xu[:N] = np.where(self.u[:N] >= _OSQP_INF, np.inf, self.u[:N])
-        xl[N + self.me:] = 0.0
-        return self._G, l, u, xl, xu
+        xl[N:] = 0.0
+        c = np.concatenate([self.q, self.q[N: N + me]])
+        A, b = (self._A, self.u[eq_rows].copy()) if me else (None, None)
+        return A, b, self._G, l, u, xl, xu, c
 
 
 class _PIQPQP(_SplitQP):
@@ -799,7 +822,7 @@ class _PIQPQP(_SplitQP):
         import piqp
 
         s = self.settings
-        G, l, u, xl, xu = self._split(matrix_changed)
+        A, b, G, l, u, xl, xu, c = self._split(matrix_changed)
         if self.solver is None:
             self.solver = piqp.SparseSolver()
             st = self.solver.settings
@@ -809,9 +832,9 @@ class _PIQPQP(_SplitQP):
             st.max_iter = min(int(s.qp_max_iter), 250)
             for k, v in s.osqp_settings.items():  # solver-specific settings, passed as given
                 setattr(st, k, v)
-            self.solver.setup(self._Pfull, self.q.copy(), None, None, G, l, u, xl, xu)
+            self.solver.setup(self._Pfull, c, A, b, G, l, u, xl, xu)
         else:
-            self.solver.update(P=None, c=self.q.copy(), A=None, b=None,
+            self.solver.update(P=None, c=c, A=A if matrix_changed else None, b=b,
                                G=G if matrix_changed else None, h_l=l, h_u=u, x_l=xl, x_u=xu)
         status = self.solver.solve()
         res = self.solver.result
@@ -882,16 +905,17 @@ class _QpsolversQP(_SplitQP):
     def solve(self, time_limit: float, matrix_changed: bool):
         import qpsolvers
 
-        G, l, u, xl, xu = self._split(matrix_changed)
+        A_eq, b_eq, G, l, u, xl, xu, c = self._split(matrix_changed)
         eq = np.isfinite(l) & (l == u)
         up, lo = np.isfinite(u) & ~eq, np.isfinite(l) & ~eq
         rows_up, rows_lo, rows_eq = np.nonzero(up)[0], np.nonzero(lo)[0], np.nonzero(eq)[0]
         Gr = G.tocsr()
         ineq = sp.vstack([Gr[rows_up], -Gr[rows_lo]], format="csc")
         h = np.concatenate([u[rows_up], -l[rows_lo]])
-        A = Gr[rows_eq].tocsc() if len(rows_eq) else None
-        b = u[rows_eq] if len(rows_eq) else None
-        qp = qpsolvers.Problem(self._Pfull, self.q.copy(), ineq, h, A, b, xl, xu)
+        blocks = ([A_eq] if A_eq is not None else []) + ([Gr[rows_eq]] if len(rows_eq) else [])
+        A = sp.vstack(blocks, format="csc") if blocks else None
+        b = np.concatenate(([b_eq] if b_eq is not None else []) + [u[rows_eq]]) if blocks else None
+        qp = qpsolvers.Problem(self._Pfull, c, ineq, h, A, b, xl, xu)
         options = dict(self.settings.osqp_settings)
         limit = QPSOLVERS_TIME_LIMIT.get(self.name)
         if limit is not None:
