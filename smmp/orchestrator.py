@@ -395,6 +395,12 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
                 say(f"  backtrack {counted()}: [{i + 1}/{n}] {actions[i]} goes on to its "
                     f"next goals ({fresh}{len(pending[i])} left)")
                 continue
+        if deadline.expired() and may_backtrack() and (i > 0 or step.failure not in (Failure.ERROR, Failure.NO_GOAL)):
+            # the plan would have gone on (back to the previous action, or to this one's
+            # next goals) but the budget ran out, perhaps while sampling goals afresh for
+            # it: the plan stops for want of time, whatever this visit ended in
+            steps[-1] = replace(step, failure=Failure.TIMEOUT,
+                                failure_reason="timeout: the plan's time budget is spent" + _blocked_by(furthest, i))
         break
     return steps
 

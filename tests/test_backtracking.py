@@ -2,6 +2,8 @@
 re-planned to a goal unlike those that led to the failure, sampled afresh once its ranked
 goals are spent; an action with no way back goes on with its own next goals. Each counts as a backtrack."""
 
+import time
+
 import numpy as np
 
 from smmp import Planner
@@ -100,3 +102,42 @@ def test_backtracking_stops_at_its_count():
     result = planner.plan(seed=0, progress=lines.append)
     assert not result.success
     assert sum("backtrack" in line for line in lines) == 3
+
+
+class NoPlaceSlowRefill:
+    """The ``nearest`` refiner's best pick goal at the first request; no goal at all for the
+    place; every later pick request (a backtrack's fresh sample) takes its whole budget and
+    finds nothing, as sampling in a crowded scene does."""
+
+    def __init__(self, registry):
+        self.inner = BestOnly(registry, [])
+        self.picks = 0
+
+    def select_goals(self, request):
+        if not str(request.problem.action).startswith("pick-akr"):
+            return type(self.inner.inner.select_goals(request))((), {}, why_none="0 goals: the shelf is full")
+        self.picks += 1
+        if self.picks == 1:
+            return self.inner.select_goals(request)
+        while not request.deadline.expired():
+            time.sleep(0.02)
+        return type(self.inner.inner.select_goals(request))((), {}, why_none="out of time")
+
+
+def test_a_plan_whose_budget_runs_out_while_it_samples_an_earlier_action_afresh_is_a_timeout():
+    """The place finds no goal, the plan goes back to the pick, and the budget runs out
+    while the pick's goals are sampled afresh: the plan stopped for want of time, and says
+    what it was backtracking from (not the place's own no-goal, as if nothing were left)."""
+    holder = {}
+
+    class Plugin:
+        @hookimpl
+        def smmp_refiners(self):
+            return [Component("refiner", "no-place", lambda: NoPlaceSlowRefill(holder["registry"]))]
+
+    registry = holder["registry"] = Registry(make_plugin_manager(plugins=[Plugin()]))
+    stack = stack_from_dict({"method": "akr", "refiner": {"name": "no-place"}}, registry, "t")
+    result = Planner("kitchen_drawer", stack=stack, registry=registry,
+                     settings=PlanningSettings(time_budget=3.0, goal_tries=1)).plan(seed=0)
+    assert not result.success and result.failure is Failure.TIMEOUT, result.failure_reason
+    assert "last failed: no-goal" in result.failure_reason and "the shelf is full" in result.failure_reason
