@@ -15,7 +15,7 @@ from typing import Callable, Iterator, Mapping
 import numpy as np
 
 from smmp import angles
-from smmp.goals import goal_reached, task_residual
+from smmp.goals import goal_reached, task_terms_many, within_tolerance
 from smmp.kinematics.collision import close_pairs, distance_rows_many
 from smmp.motion import Deadline, TaskGoal
 
@@ -136,7 +136,7 @@ class _Flight:
     def iterate(self) -> list[tuple[int, np.ndarray, bool]]:
         """One iteration of every seed in flight; the seeds it finishes, in flight order."""
         s, akr, Q = self.settings, self.akr, self.Q
-        R, J = _stacked_many(akr, Q, self.goal)
+        R, J, errors = _stacked_many(akr, Q, self.goal)
         norm = np.linalg.norm(R, axis=1)
         progress = norm < 0.99 * self.best
         self.best[progress] = norm[progress]
@@ -144,7 +144,7 @@ class _Flight:
         stalled = self.since >= s.stall_iterations  # no progress: a local minimum away from the goal
         # once per iteration (q is the same below), the chain part from the residual at hand
         converged = ~stalled & (np.abs(R[:, : akr.chain_dim]).max(axis=1, initial=0.0) <= s.chain_tol)
-        converged[converged] = _goals_reached(akr, Q[converged], self.tight)
+        converged &= within_tolerance(self.tight, errors)
         cols = self.cols
         Ja = J[:, :, cols]
         A = np.einsum("ski,skj->sij", Ja, Ja) + self.damping
@@ -191,24 +191,18 @@ class _Flight:
         return _converged(self.akr, q, self.tight, self.settings)
 
 
-def _stacked_many(akr, Q: np.ndarray, goal) -> tuple[np.ndarray, np.ndarray]:
+def _stacked_many(akr, Q: np.ndarray, goal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The chain residual above the task residual at every row of ``Q`` (m >= 1), with their
-    Jacobians: (m, k) and (m, k, nq), written in place row by row (IK's hot path)."""
+    Jacobians, (m, k) and (m, k, nq), and the goal errors (m, 2) (IK's hot path)."""
+    r, Jt, errors = task_terms_many(akr, Q, goal)
     chain = akr.chain_dim
-    R = J = None
+    if not chain:
+        return r, Jt, errors
+    R, J = np.empty((len(Q), chain + r.shape[1])), np.empty((len(Q), chain + r.shape[1], Q.shape[1]))
+    R[:, chain:], J[:, chain:] = r, Jt
     for i, q in enumerate(Q):
-        r, Jt = task_residual(akr, q, goal)
-        if R is None:
-            R, J = np.empty((len(Q), chain + len(r))), np.empty((len(Q), chain + len(r), len(q)))
-        R[i, chain:], J[i, chain:] = r, Jt
-        if chain:
-            R[i, :chain], J[i, :chain] = akr.chain_terms(q)
-    return R, J
-
-
-def _goals_reached(akr, Q: np.ndarray, goal) -> np.ndarray:
-    """:func:`goal_reached` at every row of ``Q``."""
-    return np.array([goal_reached(akr, q, goal) for q in Q], dtype=bool)
+        R[i, :chain], J[i, :chain] = akr.chain_terms(q)
+    return R, J, errors
 
 
 def into_limits(akr, q) -> np.ndarray:
