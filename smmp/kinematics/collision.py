@@ -3,8 +3,8 @@
 Hot path of the trajectory optimiser (waypoints x iterations calls) and of IK, so per-pair
 Python is kept to the pairs that matter. A numpy broad phase bounds every pair's distance
 from below, at many configurations at once (:func:`distance_rows_many`: all waypoints of a
-trajectory in one call), one bounding sphere per moving geometry against the world-aligned
-box of a static geometry or the other geometry's sphere (see :class:`_BroadPhase`). coal
+trajectory in one call), by the gap between the two geometries' world-aligned boxes (see
+:class:`_BroadPhase`). coal
 computes exact distances (one C++ call per candidate pair) only for pairs whose bound is
 below the margin, and Python reads only those below it: reading a coal result costs
 about as much as computing it (measured: about 130 µs to read 102 results against 25 µs
@@ -41,32 +41,35 @@ class PairDistances:
 
 
 class _BroadPhase:
-    """Per-model constants of the lower distance bounds (built once per model): one
-    bounding sphere per moving geometry (around its local box) against the world-aligned
-    box of a static geometry, or against the other geometry's sphere.
+    """Per-model constants of the lower distance bounds (built once per model): each
+    geometry's box in its joint's frame (its local bounding box, turned by its placement
+    and boxed again), whose world-aligned box at a configuration is ``|R| h`` around its
+    centre; a pair is bounded by the gap between the two world-aligned boxes (a static
+    geometry's is fixed).
 
-    Loose for a tucked arm's self pairs and the long base box (on the door and drawer
-    trajectories about 20 candidates per configuration for 6 pairs within the optimiser's
-    margin), but a candidate that turns out far costs one coal call (about 0.5 µs) and is
-    never read; a tighter second level (each geometry covered by a few spheres) cut the
-    candidates to about 10 and cost more numpy time than the coal calls it saved (1.4 ms
-    against 1.2 ms per 29-waypoint query), so there is none.
+    World-aligned boxes replaced one bounding sphere per moving geometry, which the long
+    base box and the tucked arm made loose: on three drawer plans the candidates fell from
+    126 thousand to 49 thousand (25 thousand pairs below the margin) and the queries took
+    13 % less time, with the same answers (every query of those plans replayed both ways,
+    ten times, alternating). A candidate that turns out far costs one coal call (about a
+    microsecond) and is never read, and a bound costs numpy time whatever it saves: boxes
+    and spheres together (the larger of the two bounds) cut one candidate in a hundred
+    more and cost more than they saved.
     """
 
     def __init__(self, c: CompiledModel):
         gm, model = c.geom_model, c.model
-        centres, radii, lo, hi, poses = [], [], [], [], []
+        centres, half, lo, hi, poses = [], [], [], [], []
         for g in gm.geometryObjects:
             shape = g.geometry
             shape.computeLocalAABB()
             a, b = np.array(shape.aabb_local.min_), np.array(shape.aabb_local.max_)
             M = g.placement.homogeneous  # in the parent joint frame (world for static geometry)
             centres.append(M[:3, :3] @ ((a + b) / 2) + M[:3, 3])
-            radii.append(np.linalg.norm(b - a) / 2)
+            half.append(np.abs(M[:3, :3]) @ ((b - a) / 2))
             lo.append(a)
             hi.append(b)
             poses.append(M)
-        radii = np.array(radii)
         lo, hi, poses = np.array(lo).reshape(-1, 3), np.array(hi).reshape(-1, 3), np.array(poses).reshape(-1, 4, 4)
         self.geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
         # the joints that carry geometry: their placements are all a bound needs
@@ -74,6 +77,7 @@ class _BroadPhase:
         slot = np.zeros(model.njoints, dtype=int)
         slot[self.joints] = np.arange(len(self.joints))
         self.centre_local = np.array(centres).reshape(-1, 3)
+        self.half_local = np.array(half).reshape(-1, 3)  # half extents in the joint's frame
         self.geom_slot = slot[self.geom_joint]
         pg = c.pair_geoms.copy()
         swap = self.geom_joint[pg[:, 0]] == 0  # static geometry second
@@ -83,9 +87,9 @@ class _BroadPhase:
         sg = pg[self.static_pairs]
         self.s_moving = sg[:, 0]
         world_lo, world_hi = _world_aabb(poses, lo, hi)  # static geometry is placed in the world
-        self.s_lo, self.s_hi, self.s_r = world_lo[sg[:, 1]], world_hi[sg[:, 1]], radii[sg[:, 0]]
+        self.s_lo, self.s_hi = world_lo[sg[:, 1]], world_hi[sg[:, 1]]
         mg = pg[self.self_pairs]
-        self.m_a, self.m_b, self.m_r = mg[:, 0], mg[:, 1], radii[mg[:, 0]] + radii[mg[:, 1]]
+        self.m_a, self.m_b = mg[:, 0], mg[:, 1]
         self.npairs = len(pg)
         # support[j, v] = 1 if velocity v moves joint j (rows of the world Jacobian to keep)
         self.support = np.zeros((model.njoints, model.nv))
@@ -116,16 +120,21 @@ class _BroadPhase:
         return self._held
 
     def lower_bounds(self, H: np.ndarray) -> np.ndarray:
-        """``(m, pairs)`` lower bounds of every pair's separation at each configuration of ``H``."""
+        """``(m, pairs)`` lower bounds of every pair's separation at each configuration of
+        ``H``: the distance between the two geometries' world-aligned boxes."""
         R, t = H[..., :3, :3], H[..., :3, 3]  # (m, joints, 3, 3), (m, joints, 3)
-        slot = self.geom_slot
-        centres = np.einsum("mgij,gj->mgi", R[:, slot], self.centre_local) + t[:, slot]  # (m, geoms, 3)
+        Rs = R[:, self.geom_slot]
+        centres = np.einsum("mgij,gj->mgi", Rs, self.centre_local) + t[:, self.geom_slot]  # (m, geoms, 3)
+        half = np.einsum("mgij,gj->mgi", np.abs(Rs), self.half_local)
         lb = np.empty((len(H), self.npairs))
         if len(self.static_pairs):
-            lb[:, self.static_pairs] = _box_gap(centres[:, self.s_moving], self.s_lo, self.s_hi) - self.s_r
+            c, h = centres[:, self.s_moving], half[:, self.s_moving]
+            gap = np.maximum(self.s_lo - c - h, 0.0) + np.maximum(c - h - self.s_hi, 0.0)
+            lb[:, self.static_pairs] = np.sqrt(np.einsum("mki,mki->mk", gap, gap))
         if len(self.self_pairs):
-            dc = centres[:, self.m_a] - centres[:, self.m_b]
-            lb[:, self.self_pairs] = np.sqrt(np.einsum("mki,mki->mk", dc, dc)) - self.m_r
+            gap = np.maximum(np.abs(centres[:, self.m_a] - centres[:, self.m_b]) - half[:, self.m_a] - half[:, self.m_b],
+                             0.0)
+            lb[:, self.self_pairs] = np.sqrt(np.einsum("mki,mki->mk", gap, gap))
         return lb
 
     def candidates(self, H: np.ndarray, margin: float, among: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -136,12 +145,6 @@ class _BroadPhase:
         than a negative margin is any pair in contact."""
         below = self.lower_bounds(H) < max(margin, 0.0) + 1e-9
         return np.nonzero(below if among is None else below & among)
-
-
-def _box_gap(p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Distance from points to axis-aligned boxes (0 inside), over the last axis."""
-    gap = np.maximum(lo - p, 0.0) + np.maximum(p - hi, 0.0)
-    return np.sqrt(np.einsum("...i,...i->...", gap, gap))
 
 
 def _world_aabb(poses, lo, hi):
