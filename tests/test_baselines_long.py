@@ -184,9 +184,9 @@ def test_a_floating_base_gets_the_span_of_its_height_roll_and_pitch():
 def test_bl2_lifts_the_load_along_the_base_path_where_the_arm_as_it_is_collides(tmp_path, registry):
     """table_b 0.2 m higher than table_a: carried as picked, the hand drives into it. BL2
     optimises the arm along the base path (the paper's per-waypoint collision avoidance).
-    Whether the arm as picked collides depends on the sampled pick and place goals: from
-    seed 4 it does (seed 0 stopped doing so when the IK began wrapping full-turn headings),
-    and the first assertion checks that premise."""
+    Whether the arm as picked collides depends on the sampled pick and place goals, which
+    any change to the IK's arithmetic reshuffles, so the first seed (of eight) whose
+    carried arm collides is the one checked; most of them do."""
     import shutil
 
     from smmp.locate import find_problem
@@ -198,8 +198,12 @@ def test_bl2_lifts_the_load_along_the_base_path_where_the_arm_as_it_is_collides(
     text = text.replace("xyz = [1.2, 1.0, 0.66]", "xyz = [1.2, 1.0, 0.86]")
     assert "0.86" in text and "0.8]" in text
     scene.write_text(text)
-    result = plan(tmp_path / "tall", registry, "bl2", seed=4)
-    assert result.success, result.failure_reason
-    assert "carry_arm_optimisation" in result.steps[1].info["backend"], "the arm as picked collides on the way"
+    for seed in range(8):
+        result = plan(tmp_path / "tall", registry, "bl2", seed=seed)
+        assert result.success, result.failure_reason
+        if "carry_arm_optimisation" in result.steps[1].info["backend"]:
+            break
+    else:
+        pytest.fail("from none of eight seeds did the arm as picked collide on the way")
     optimised = result.steps[1].info["backend"]["carry_arm_optimisation"]
     assert optimised["colliding_segments"] > 0 and optimised["collision_free"]
