@@ -11,6 +11,7 @@ from smmp.actions import PlanningSettings
 from smmp.components import Component
 from smmp.hookspecs import hookimpl
 from smmp.motion import Failure, failed
+from smmp.refine import GoalSelection
 from smmp.registry import Registry, make_plugin_manager
 from smmp.stack import stack_from_dict
 
@@ -115,13 +116,13 @@ class NoPlaceSlowRefill:
 
     def select_goals(self, request):
         if not str(request.problem.action).startswith("pick-akr"):
-            return type(self.inner.inner.select_goals(request))((), {}, why_none="0 goals: the shelf is full")
+            return GoalSelection((), why_none="0 goals: the shelf is full")
         self.picks += 1
         if self.picks == 1:
             return self.inner.select_goals(request)
         while not request.deadline.expired():
             time.sleep(0.02)
-        return type(self.inner.inner.select_goals(request))((), {}, why_none="out of time")
+        return GoalSelection((), why_none="out of time")
 
 
 def test_a_plan_whose_budget_runs_out_while_it_samples_an_earlier_action_afresh_is_a_timeout():

@@ -59,25 +59,21 @@ class _BroadPhase:
 
     def __init__(self, c: CompiledModel):
         gm, model = c.geom_model, c.model
-        centres, half, lo, hi, poses = [], [], [], [], []
+        lo, hi, poses = [], [], []
         for g in gm.geometryObjects:
             shape = g.geometry
             shape.computeLocalAABB()
-            a, b = np.array(shape.aabb_local.min_), np.array(shape.aabb_local.max_)
-            M = g.placement.homogeneous  # in the parent joint frame (world for static geometry)
-            centres.append(M[:3, :3] @ ((a + b) / 2) + M[:3, 3])
-            half.append(np.abs(M[:3, :3]) @ ((b - a) / 2))
-            lo.append(a)
-            hi.append(b)
-            poses.append(M)
+            lo.append(np.array(shape.aabb_local.min_))
+            hi.append(np.array(shape.aabb_local.max_))
+            poses.append(g.placement.homogeneous)  # in the parent joint frame (world for static geometry)
         lo, hi, poses = np.array(lo).reshape(-1, 3), np.array(hi).reshape(-1, 3), np.array(poses).reshape(-1, 4, 4)
+        # each geometry's box in its joint's frame (the world's for static geometry)
+        self.centre_local, self.half_local = _parent_boxes(poses, lo, hi)
         self.geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
         # the joints that carry geometry: their placements are all a bound needs
         self.joints = np.unique(self.geom_joint[self.geom_joint > 0])
         slot = np.zeros(model.njoints, dtype=int)
         slot[self.joints] = np.arange(len(self.joints))
-        self.centre_local = np.array(centres).reshape(-1, 3)
-        self.half_local = np.array(half).reshape(-1, 3)  # half extents in the joint's frame
         self.geom_slot = slot[self.geom_joint]
         pg = c.pair_geoms.copy()
         swap = self.geom_joint[pg[:, 0]] == 0  # static geometry second
@@ -86,8 +82,8 @@ class _BroadPhase:
         self.static_pairs, self.self_pairs = np.nonzero(static)[0], np.nonzero(~static)[0]
         sg = pg[self.static_pairs]
         self.s_moving = sg[:, 0]
-        world_lo, world_hi = _world_aabb(poses, lo, hi)  # static geometry is placed in the world
-        self.s_lo, self.s_hi = world_lo[sg[:, 1]], world_hi[sg[:, 1]]
+        static_c, static_h = self.centre_local[sg[:, 1]], self.half_local[sg[:, 1]]
+        self.s_lo, self.s_hi = static_c - static_h, static_c + static_h
         mg = pg[self.self_pairs]
         self.m_a, self.m_b = mg[:, 0], mg[:, 1]
         self.npairs = len(pg)
@@ -147,13 +143,12 @@ class _BroadPhase:
         return np.nonzero(below if among is None else below & among)
 
 
-def _world_aabb(poses, lo, hi):
-    """Axis-aligned boxes (in the placement's parent frame) around local boxes [lo, hi]."""
+def _parent_boxes(poses, lo, hi) -> tuple[np.ndarray, np.ndarray]:
+    """Centres and half extents of the axis-aligned boxes (in each placement's parent
+    frame) around local boxes [lo, hi]."""
     centre, half = (lo + hi) / 2, (hi - lo) / 2
     R = poses[:, :3, :3]
-    c = np.einsum("gij,gj->gi", R, centre) + poses[:, :3, 3]
-    h = np.einsum("gij,gj->gi", np.abs(R), half)
-    return c - h, c + h
+    return np.einsum("gij,gj->gi", R, centre) + poses[:, :3, 3], np.einsum("gij,gj->gi", np.abs(R), half)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -779,14 +779,13 @@ class _SplitQP(_QP):
         """``(A, b, G, l, u, xl, xu, c)`` of the current QP (``±inf`` where a side is open;
         ``A`` and ``b`` None without equality rows)."""
         N, nz, me = self.N, self.nz, self.me
-        eq_rows = np.arange(self.r_eq_up.start, self.r_eq_up.stop)
         if self._G is None:
-            g_rows = np.concatenate([np.arange(self.r_lin.start, self.r_lin.stop),
-                                     np.arange(self.r_in.start, self.r_in.stop)])
-            self._g_rows = g_rows
-            self._G, self._G_map = self._rows(g_rows, sp.csc_matrix((len(g_rows), me)))
+            self._g_rows = np.concatenate([np.arange(self.r_lin.start, self.r_lin.stop),
+                                           np.arange(self.r_in.start, self.r_in.stop)])
+            self._eq_rows = np.arange(self.r_eq_up.start, self.r_eq_up.stop)
+            self._G, self._G_map = self._rows(self._g_rows, sp.csc_matrix((len(self._g_rows), me)))
             if me:
-                self._A, self._A_map = self._rows(eq_rows, sp.identity(me, format="csc"))
+                self._A, self._A_map = self._rows(self._eq_rows, sp.identity(me, format="csc"))
             P = sp.csc_matrix(self.P + sp.triu(self.P, 1).T)
             self._Pfull = sp.block_diag([P, sp.csc_matrix((me, me))], format="csc")
         elif matrix_changed:
@@ -803,7 +802,7 @@ class _SplitQP(_QP):
         xu[:N] = np.where(self.u[:N] >= _OSQP_INF, np.inf, self.u[:N])
         xl[N:] = 0.0
         c = np.concatenate([self.q, self.q[N: N + me]])
-        A, b = (self._A, self.u[eq_rows].copy()) if me else (None, None)
+        A, b = (self._A, self.u[self._eq_rows].copy()) if me else (None, None)
         return A, b, self._G, l, u, xl, xu, c
 
 
