@@ -102,6 +102,11 @@ def solve_ik_stream(akr, goal: TaskGoal, seeds: Iterator[np.ndarray], width: int
         yield from flight.iterate()
 
 
+#: a seed whose iterate returns to within this fraction of its last step of where it was
+#: two iterations before is caught in a cycle and stops (:meth:`_Flight._cycling`)
+CYCLE_RETURN = 0.01
+
+
 class _Flight:
     """The IK seeds in flight and their state, one row each (see :func:`solve_ik_stream`)."""
 
@@ -118,6 +123,7 @@ class _Flight:
         self.Q = np.zeros((0, c.nq))
         self.best, self.since = np.zeros(0), np.zeros(0, dtype=int)
         self.avoiding, self.iterations = np.zeros(0, bool), np.zeros(0, dtype=int)
+        self.last, self.before_last = np.zeros((0, c.nq)), np.zeros((0, c.nq))  # see _cycling
 
     def __len__(self) -> int:
         return len(self.tag)
@@ -128,20 +134,25 @@ class _Flight:
         self.Q = np.vstack([self.Q, q])
         self.best, self.since = np.append(self.best, np.inf), np.append(self.since, 0)
         self.avoiding, self.iterations = np.append(self.avoiding, False), np.append(self.iterations, 0)
+        unknown = np.full_like(q, np.nan)  # no iterate yet: compares as no cycle
+        self.last, self.before_last = np.vstack([self.last, unknown]), np.vstack([self.before_last, unknown])
 
     def _keep(self, keep: np.ndarray) -> None:
         self.tag, self.Q, self.best = self.tag[keep], self.Q[keep], self.best[keep]
         self.since, self.avoiding, self.iterations = self.since[keep], self.avoiding[keep], self.iterations[keep]
+        self.last, self.before_last = self.last[keep], self.before_last[keep]
 
     def iterate(self) -> list[tuple[int, np.ndarray, bool]]:
         """One iteration of every seed in flight; the seeds it finishes, in flight order."""
         s, akr, Q = self.settings, self.akr, self.Q
+        cycling = self._cycling()
         R, J, errors = _stacked_many(akr, Q, self.goal)
         norm = np.linalg.norm(R, axis=1)
         progress = norm < 0.99 * self.best
         self.best[progress] = norm[progress]
         self.since = np.where(progress, 0, self.since + 1)
-        stalled = self.since >= s.stall_iterations  # no progress: a local minimum away from the goal
+        # no progress (a local minimum away from the goal), or caught between two points
+        stalled = (self.since >= s.stall_iterations) | cycling
         # once per iteration (q is the same below), the chain part from the residual at hand
         converged = ~stalled & (np.abs(R[:, : akr.chain_dim]).max(axis=1, initial=0.0) <= s.chain_tol)
         converged &= within_tolerance(self.tight, errors)
@@ -183,6 +194,21 @@ class _Flight:
         if done:
             self._keep(~finished)
         return done
+
+    def _cycling(self) -> np.ndarray:
+        """(seeds,) bool: the seeds back where they were two iterations ago (within
+        :data:`CYCLE_RETURN` of their last step), and so caught between two points for
+        good (the iteration is a function of the configuration); remembers the iterates.
+
+        Over ten kitchen_drawer plans, 196 of the 374 seeds that failed did this, most
+        with the base against a table corner turned by the full step limit one way and then
+        the other (which corner is nearest flips with the turn), until no progress for
+        ``stall_iterations`` ended them: 22 % of all iterations came after such a return.
+        2 of the 229 seeds that succeeded had come back so close and got out later."""
+        Q = self.Q
+        cycling = np.abs(Q - self.before_last).max(axis=1) < CYCLE_RETURN * np.abs(Q - self.last).max(axis=1)
+        self.before_last, self.last = self.last, Q.copy()
+        return cycling
 
     def _last_chance(self, q: np.ndarray) -> bool:
         """A seed that stopped without a solution: its last configuration decides."""

@@ -93,3 +93,26 @@ def test_seeds_gather_around_a_carried_base_only_where_it_can_stand():
     assert np.mean(distances((4.0, 0.0, 0.0)) > 2.0) > 0.3  # a free carried pose: about half around it
     within = distances((-2.5, 0.0, 0.0))  # behind the wall
     assert np.all((within >= reach[0]) & (within <= reach[1]))
+
+
+def test_a_seed_back_where_it_was_two_iterations_ago_is_caught_in_a_cycle(pick):
+    """A seed whose iterates go A, B, A is caught between two points and stops; one that
+    moves on (A, B, C) or stands still (A, A, A) is not (``_Flight._cycling``)."""
+    from smmp.ik import _Flight
+
+    mp, seeds = pick
+    a = seeds[0]
+    b, c = a + 0.4 * np.eye(len(a))[0], a + 0.4 * np.eye(len(a))[1]
+
+    def verdicts(path):
+        flight = _Flight(mp.akr, mp.goal, IKSettings(), None, 0.02, None, False)
+        flight.add(0, path[0])
+        out = []
+        for q in path:
+            flight.Q[0] = q
+            out.append(bool(flight._cycling()[0]))
+        return out
+
+    assert verdicts([a, b, a + 1e-4 * (b - a)]) == [False, False, True]
+    assert verdicts([a, b, c]) == [False, False, False]
+    assert verdicts([a, a, a]) == [False, False, False]
