@@ -224,11 +224,8 @@ def _stacked_many(akr, Q: np.ndarray, goal) -> tuple[np.ndarray, np.ndarray, np.
     chain = akr.chain_dim
     if not chain:
         return r, Jt, errors
-    R, J = np.empty((len(Q), chain + r.shape[1])), np.empty((len(Q), chain + r.shape[1], Q.shape[1]))
-    R[:, chain:], J[:, chain:] = r, Jt
-    for i, q in enumerate(Q):
-        R[i, :chain], J[i, :chain] = akr.chain_terms(q)
-    return R, J, errors
+    rc, Jc = akr.chain_terms_many(Q)
+    return np.concatenate([rc, r], axis=1), np.concatenate([Jc, Jt], axis=1), errors
 
 
 def into_limits(akr, q) -> np.ndarray:

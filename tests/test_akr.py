@@ -139,6 +139,12 @@ def test_chain_jacobian_matches_finite_differences(constraint):
         J = akr.chain_jacobian(q)
         assert J.shape == (akr.chain_dim, akr.nq)
         np.testing.assert_allclose(J, fd_jacobian(akr.chain_residual, q), atol=1e-6)
+    # many configurations at once: each row as if asked alone
+    Q = akr.q_from(base_q, arm_q) + rng.normal(scale=0.3, size=(7, akr.nq))
+    R_many, J_many = akr.chain_terms_many(Q)
+    for q, r, Jq in zip(Q, R_many, J_many):
+        np.testing.assert_allclose(r, akr.chain_residual(q), atol=1e-12)
+        np.testing.assert_allclose(Jq, fd_jacobian(akr.chain_residual, q), atol=1e-6)
 
 
 def chair() -> KinematicTree:

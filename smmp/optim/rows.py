@@ -121,11 +121,7 @@ def chain_group(akr, T: int, full: Full, waypoints: Sequence[int], weight: float
     n, m = akr.nq, akr.chain_dim
 
     def evaluate(x):
-        W = full(x)
-        vals = np.empty((len(wps), m))
-        jac = np.empty((len(wps), m, n))
-        for i, t in enumerate(wps):
-            vals[i], jac[i] = akr.chain_terms(W[t])
+        vals, jac = akr.chain_terms_many(full(x)[wps])
         return vals.ravel(), jac
 
     return ConstraintGroup("chain", "eq", SparsityPattern.waypoint_rows(T, n, m, waypoints=wps), evaluate,
