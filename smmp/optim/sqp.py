@@ -830,8 +830,8 @@ class _PIQPQP(_SplitQP):
             st.eps_rel = s.qp_eps_rel
             st.max_iter = min(int(s.qp_max_iter), 250)
             # the equilibration of the first QP serves the later ones, whose Jacobians differ
-            # only by the linearisation point: 5 % less time a QP on the door and drawer,
-            # 10 % on tissue_box, at the same QP counts (sixteen plans each, alternating)
+            # only by the linearisation point: 5 % less time a QP on the door and drawer at
+            # the same QP counts (sixteen plans each, alternating), 10 % on tissue_box (four)
             st.preconditioner_reuse_on_update = True
             for k, v in s.osqp_settings.items():  # solver-specific settings, passed as given
                 setattr(st, k, v)
