@@ -69,13 +69,14 @@ class _BroadPhase:
         lo, hi, poses = np.array(lo).reshape(-1, 3), np.array(hi).reshape(-1, 3), np.array(poses).reshape(-1, 4, 4)
         # each geometry's box in its joint's frame (the world's for static geometry)
         self.centre_local, self.half_local = _parent_boxes(poses, lo, hi)
-        self.geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
-        # the joints that carry geometry, the universe (0) among them when a static geometry
-        # is: their placements are all a bound needs, and the universe's is the identity
-        self.joints = np.unique(self.geom_joint)
+        geom_joint = np.array([g.parentJoint for g in gm.geometryObjects], dtype=int)
+        # the joints that carry geometry, the universe (0) first when a static geometry is:
+        # their placements are all a bound needs, and the universe's is the identity, never read
+        self.joints = np.unique(geom_joint)
+        self.universe = int(self.joints[0] == 0)  # slots held by the universe: 1 or 0
         slot = np.zeros(model.njoints, dtype=int)
         slot[self.joints] = np.arange(len(self.joints))
-        self.geom_slot = slot[self.geom_joint]
+        self.geom_slot = slot[geom_joint]
         self.pair_a, self.pair_b = c.pair_geoms[:, 0].copy(), c.pair_geoms[:, 1].copy()
         # support[j, v] = 1 if velocity v moves joint j (rows of the world Jacobian to keep)
         self.support = np.zeros((model.njoints, model.nv))
@@ -92,17 +93,18 @@ class _BroadPhase:
         model (forward kinematics updates them in place): indexing ``data.oMi`` costs
         three times as much as reading a held placement."""
         model, data = c.model, c.data
-        placements = self._placements(data)
-        H = np.empty((len(Q), len(placements), 4, 4))
+        placements, u = self._placements(data), self.universe
+        H = np.empty((len(Q), len(self.joints), 4, 4))
+        H[:, :u] = np.eye(4)
         for i, q in enumerate(Q):
             pin.forwardKinematics(model, data, q)
-            H[i] = [M.homogeneous for M in placements]
+            H[i, u:] = [M.homogeneous for M in placements]
         return H
 
     def _placements(self, data) -> list:
-        """References to the geometry-carrying joints' entries of ``data.oMi``."""
+        """References to the entries of ``data.oMi`` of the moving joints that carry geometry."""
         if self._placements_of is not data:
-            self._placements_of, self._held = data, [data.oMi[j] for j in self.joints.tolist()]
+            self._placements_of, self._held = data, [data.oMi[j] for j in self.joints[self.universe:].tolist()]
         return self._held
 
     def lower_bounds(self, H: np.ndarray) -> np.ndarray:
