@@ -181,6 +181,7 @@ def action_request(problem, actions: Sequence[Action], i: int, world: WorldState
                            ap.carried_configuration)
 
 
+BUDGET_SPENT = "timeout: the plan's time budget is spent"  # a plan's failure reason, whichever way it ran out
 FRESH_DRAWS = 5  # fresh samples one backtrack may draw (a refiner may keep finding goals like the failed ones)
 ALIKE_BASE_M = 0.25  # goals whose bases are this close ...
 ALIKE_YAW_RAD = 0.5  # ... and this alike in heading count as the same choice
@@ -352,7 +353,7 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             if refine_error:
                 failure, reason = Failure.ERROR, f"refiner failed: {refine_error[0]}"
             elif had_goals or deadline.expired():  # goals untried, or sampling cut short
-                failure, reason = Failure.TIMEOUT, "timeout: the plan's time budget is spent" + (
+                failure, reason = Failure.TIMEOUT, BUDGET_SPENT + (
                     "" if had_goals else f" choosing goals ({why_none or 'none found'})")
             elif acc["motion_s"] == 0:
                 failure, reason = Failure.NO_GOAL, ("no IK goal: no valid goal configuration found"
@@ -400,7 +401,7 @@ def plan_actions(problem, components: "Components", actions: Sequence[Action], w
             # next goals) but the budget ran out, perhaps while sampling goals afresh for
             # it: the plan stops for want of time, whatever this visit ended in
             steps[-1] = replace(step, failure=Failure.TIMEOUT,
-                                failure_reason="timeout: the plan's time budget is spent" + _blocked_by(furthest, i))
+                                failure_reason=BUDGET_SPENT + _blocked_by(furthest, i))
         break
     return steps
 
